@@ -25,19 +25,20 @@
 #include "tfm_estimator.h"
 #include "tfm_estimator_priv.h"
 
-#define NEED_ALWAYS (TFM_IN_OMEGA | TFM_IN_FZ | TFM_IN_CAMBER | TFM_IN_PRESSURE | TFM_IN_MU_ROAD)
-#define NEED_WHEEL  (TFM_IN_VX | TFM_IN_VY)
-#define NEED_VEH    (TFM_IN_VEH_VX | TFM_IN_VEH_VY | TFM_IN_YAW_RATE)
-
-static const char *const k_status_name[TFM_EST_STATUS_COUNT] = {
-    "ok", "null argument", "bad configuration", "missing table",
-    "table has wrong dimensions", "table axis has wrong quantity or unit",
-    "table has wrong unit", "tables disagree on a shared axis",
-    "calibration switch pending", "scalar table has frac_bits 0"
-};
+#define NEED_ALWAYS ((uint32_t)TFM_IN_OMEGA | (uint32_t)TFM_IN_FZ | (uint32_t)TFM_IN_CAMBER | \
+                     (uint32_t)TFM_IN_PRESSURE | (uint32_t)TFM_IN_MU_ROAD)
+#define NEED_WHEEL  ((uint32_t)TFM_IN_VX | (uint32_t)TFM_IN_VY)
+#define NEED_VEH    ((uint32_t)TFM_IN_VEH_VX | (uint32_t)TFM_IN_VEH_VY | (uint32_t)TFM_IN_YAW_RATE)
 
 const char *tfm_est_status_name(tfm_est_status_t status)
 {
+    /* block scope (MISRA 8.9), still one const object in .rodata */
+    static const char *const k_status_name[TFM_EST_STATUS_COUNT] = {
+        "ok", "null argument", "bad configuration", "missing table",
+        "table has wrong dimensions", "table axis has wrong quantity or unit",
+        "table has wrong unit", "tables disagree on a shared axis",
+        "calibration switch pending", "scalar table has frac_bits 0"
+    };
     const char *n = "unknown status";
     if ((uint32_t)status < (uint32_t)TFM_EST_STATUS_COUNT) {
         n = k_status_name[status];
@@ -85,7 +86,7 @@ static tfm_est_status_t check_config(const tfm_est_config_t *c, tfm_est_detail_t
         field = 2u;
     } else if (c->velocity_source > (uint32_t)TFM_EST_VEL_VEHICLE) {
         field = 3u;
-    } else if ((c->v_low_q16 < 16384) || (c->v_low_q16 > 5 * 65536)) {
+    } else if ((c->v_low_q16 < 16384) || (c->v_low_q16 > (5 * 65536))) {
         field = 6u;
     } else if (c->relaxation > 1u) {
         field = 7u;
@@ -156,8 +157,11 @@ tfm_est_status_t tfm_est_calibrate(tfm_est_t *est, const tfm_blob_t *blob,
 
 /* Shared per-step values. */
 typedef struct {
-    int32_t vx, vy, yaw;       /**< vehicle motion, clamped, Q16.16 */
-    uint32_t clamped, invalid; /**< TFM_IN_VEH_* bits */
+    int32_t vx;       /**< vehicle motion, clamped, Q16.16 */
+    int32_t vy;
+    int32_t yaw;
+    uint32_t clamped; /**< TFM_IN_VEH_* bits */
+    uint32_t invalid;
 } est_vehicle_t;
 
 static int32_t clamp_in(int32_t x, int32_t lo, int32_t hi, uint32_t bit, uint32_t *clamped)
@@ -165,6 +169,13 @@ static int32_t clamp_in(int32_t x, int32_t lo, int32_t hi, uint32_t bit, uint32_
     int32_t y = est_clamp(x, lo, hi);
     *clamped |= bit & (0u - (uint32_t)(y != x));
     return y;
+}
+
+/** v if keep is all ones, 0 if keep is 0 (outputs of an invalid input). */
+static inline int32_t est_keep(int32_t v, uint32_t keep)
+{
+    uint32_t u = (uint32_t)v & keep;
+    return (int32_t)u;
 }
 
 static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw)
@@ -178,9 +189,10 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
 {
     const tfm_est_config_t *cfg = &est->cfg;
     uint32_t clamped = 0u;
-    uint32_t need = (uint32_t)NEED_ALWAYS;
+    uint32_t need = NEED_ALWAYS;
     uint32_t status = 0u;
-    int32_t vx, vy;
+    int32_t vx;
+    int32_t vy;
     int32_t raw[EST_SCALAR_SLOTS];
     est_slip_t s;
     est_force_t f;
@@ -196,7 +208,8 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t mu_road = clamp_in(in->mu_road_q16, 0, TFM_EST_MU_ROAD_MAX_Q16, TFM_IN_MU_ROAD,
                                &clamped);
     if (cfg->velocity_source == (uint32_t)TFM_EST_VEL_VEHICLE) {
-        int32_t sn, cs;
+        int32_t sn;
+        int32_t cs;
         int32_t steer = clamp_in(in->steer_q16, -TFM_EST_STEER_MAX_Q16, TFM_EST_STEER_MAX_Q16,
                                  TFM_IN_STEER, &clamped);
         /* wheel-centre velocity in the vehicle frame: v + omega_z x r */
@@ -204,8 +217,8 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
         int32_t vyv = veh->vy + est_mul_q16(veh->yaw, cfg->wheel_x_q16[w]);
         tfm_est_sincos_q30(steer, &sn, &cs);
         /* rotate into the wheel frame (steer about +z) */
-        vx = est_sat64(est_rsh64((int64_t)vxv * cs + (int64_t)vyv * sn, 30u));
-        vy = est_sat64(est_rsh64((int64_t)vyv * cs - (int64_t)vxv * sn, 30u));
+        vx = est_sat64(est_rsh64(((int64_t)vxv * cs) + ((int64_t)vyv * sn), 30u));
+        vy = est_sat64(est_rsh64(((int64_t)vyv * cs) - ((int64_t)vxv * sn), 30u));
         vx = est_clamp(vx, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
         vy = est_clamp(vy, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
         need |= (uint32_t)TFM_IN_STEER;
@@ -215,7 +228,7 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
                       &clamped);
         vy = clamp_in(in->vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VY,
                       &clamped);
-        need |= (uint32_t)NEED_WHEEL;
+        need |= NEED_WHEEL;
     }
     uint32_t invalid = (need & ~in->valid) | veh->invalid;
     uint32_t ok = (uint32_t)(invalid == 0u);
@@ -251,38 +264,37 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
 
     /* ---- friction limits ---- */
     /* limits per unit Fz in Q8.24 (small friction keeps its precision) */
-    int32_t mu_scale = est_min(est_mulu(mu_road, set->inv_mu_lo_q16, 8u), 1 << 24); /* Q8.24 */
+    int32_t mu_scale = est_min(est_mulu(mu_road, set->inv_mu_lo_q16, 8u), EST_ONE_Q24); /* Q8.24 */
     int32_t lim_b = est_mulu_q16(est_max(mupk_b, 0), mu_scale);                  /* Q8.24 */
     int32_t lim_d = est_mulu_q16(est_max(mupk_d, 0), mu_scale);
     int32_t lim_l = est_mulu_q16(est_max(mupk_l, 0), mu_scale);
 
     /* outputs that depend on the tables only, written now so their values
      * do not stay live (register pressure) through the model */
-#define KEEP(v) ((int32_t)((uint32_t)(v) & keep))
-    o->fx_max_brake_q12 = KEEP(est_mulu(lim_b, fz, 24u));
-    o->fx_max_drive_q12 = KEEP(est_mulu(lim_d, fz, 24u));
-    o->fy_max_q12 = KEEP(est_mulu(lim_l, fz, 24u));
-    o->slip_ratio_peak_brake_q16 = KEEP(0 - est_max(kpk_b, 0)); /* kpk_b <= 32767 << 16 */
-    o->slip_ratio_peak_drive_q16 = KEEP(est_max(kpk_d, 0));
-    o->slip_angle_peak_q16 = KEEP(est_max(apk, 0));
-    o->mu_peak_brake_q16 = KEEP(est_rsh32(lim_b, 8u));
-    o->mu_peak_drive_q16 = KEEP(est_rsh32(lim_d, 8u));
-    o->mu_peak_lateral_q16 = KEEP(est_rsh32(lim_l, 8u));
-    o->cx_n = KEEP(est_mulu(est_max(cx, 0), fz, 28u));
-    o->cy_n_per_rad = KEEP(est_mulu(est_max(cy, 0), fz, 28u));
-    o->rolling_radius_q16 = KEEP(est_rsh32(re_q28, 12u));    /* re_q28 in (0, 2^30] */
+    o->fx_max_brake_q12 = est_keep(est_mulu(lim_b, fz, 24u), keep);
+    o->fx_max_drive_q12 = est_keep(est_mulu(lim_d, fz, 24u), keep);
+    o->fy_max_q12 = est_keep(est_mulu(lim_l, fz, 24u), keep);
+    o->slip_ratio_peak_brake_q16 = est_keep(-est_max(kpk_b, 0), keep); /* kpk_b <= 32767 << 16 */
+    o->slip_ratio_peak_drive_q16 = est_keep(est_max(kpk_d, 0), keep);
+    o->slip_angle_peak_q16 = est_keep(est_max(apk, 0), keep);
+    o->mu_peak_brake_q16 = est_keep(est_rsh32(lim_b, 8u), keep);
+    o->mu_peak_drive_q16 = est_keep(est_rsh32(lim_d, 8u), keep);
+    o->mu_peak_lateral_q16 = est_keep(est_rsh32(lim_l, 8u), keep);
+    o->cx_n = est_keep(est_mulu(est_max(cx, 0), fz, 28u), keep);
+    o->cy_n_per_rad = est_keep(est_mulu(est_max(cy, 0), fz, 28u), keep);
+    o->rolling_radius_q16 = est_keep(est_rsh32(re_q28, 12u), keep);    /* re_q28 in (0, 2^30] */
 
     /* ---- slip kinematics (ISO 8855 / SAE J670) ---- */
     int32_t ax = est_abs(vx);
     uint32_t low = (uint32_t)(ax < cfg->v_low_q16);
-    int32_t d_low = est_mulu_q16(est_mulu_q16(ax, ax), est->inv_2vlow_q16) + cfg->v_low_q16 / 2;
+    int32_t d_low = est_mulu_q16(est_mulu_q16(ax, ax), est->inv_2vlow_q16) + (cfg->v_low_q16 / 2);
     int32_t D = est_sel(low, d_low, ax);                       /* Q16.16, >= v_low / 2 */
     status |= (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
     /* Vsx = Omega re - Vx in Q12.20 (|.| <= 1300 m/s) */
     int32_t vsx = est_sat64(est_rsh64((int64_t)omega * re_q28, 24u) - (int64_t)vx * 16);
     int32_t inv_d = est_div_u(65536u, (uint32_t)D, 28);       /* 1 / D, Q4.28 (D >= 1/8) */
     /* slips in Q8.24 (the linear range at low friction is |kappa| < mu / cx) */
-    int32_t kappa = est_clamp(est_mul(vsx, inv_d, 24u), -(1 << 24), TFM_EST_KAPPA_MAX_Q16 * 256);
+    int32_t kappa = est_clamp(est_mul(vsx, inv_d, 24u), -EST_ONE_Q24, TFM_EST_KAPPA_MAX_Q16 * 256);
     int32_t tana = est_clamp(est_mul(vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
                              TFM_EST_TAN_ALPHA_MAX_Q16 * 256);
     if (cfg->relaxation != 0u) {
@@ -296,13 +308,13 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
         /* state in Q4.28 so small gains still converge to the last LSB
          * (est_mul_frac16 = est_mul_q16 for the gain in [0, 1]) */
         int32_t kr = est_sat64((int64_t)state->kappa_q28 +
-                     est_mul_frac16(est_sat64((int64_t)kappa * 16 - state->kappa_q28), gx));
+                     est_mul_frac16(est_sat64(((int64_t)kappa * 16) - state->kappa_q28), gx));
         int32_t tr = est_sat64((int64_t)state->tan_alpha_q28 +
-                     est_mul_frac16(est_sat64((int64_t)tana * 16 - state->tan_alpha_q28), gy));
-        kr = est_clamp(kr, -EST_ONE_Q16 * 4096, TFM_EST_KAPPA_MAX_Q16 * 4096 - 1);
+                     est_mul_frac16(est_sat64(((int64_t)tana * 16) - state->tan_alpha_q28), gy));
+        kr = est_clamp(kr, -EST_ONE_Q16 * 4096, (TFM_EST_KAPPA_MAX_Q16 * 4096) - 1);
         tr = est_clamp(tr, -TFM_EST_TAN_ALPHA_MAX_Q16 * 4096, TFM_EST_TAN_ALPHA_MAX_Q16 * 4096);
-        state->kappa_q28 = (int32_t)((uint32_t)kr & keep);   /* invalid: restart from 0 */
-        state->tan_alpha_q28 = (int32_t)((uint32_t)tr & keep);
+        state->kappa_q28 = est_keep(kr, keep);   /* invalid: restart from 0 */
+        state->tan_alpha_q28 = est_keep(tr, keep);
         kappa = est_rsh32(kr, 4u);                            /* Q8.24 */
         tana = est_rsh32(tr, 4u);
     }
@@ -337,14 +349,13 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t util = tfm_est_ellipse(&f, lim_b, lim_d, lim_l);
 
     /* ---- outputs (zero when an input is invalid) ---- */
-    o->fx_q12 = KEEP(est_mul(f.fx, fz, 24u));
-    o->fy_q12 = KEEP(est_neg(est_mul(f.fy, fz, 24u)));
-    o->mz_q12 = KEEP(est_mul(f.mz, fz, 24u));
-    o->utilization_q16 = KEEP(util);
-    o->mu_q16 = KEEP(est_rsh32(s.mu, 8u));
-    o->slip_ratio_q16 = KEEP(est_rsh32(kappa, 8u));
-    o->slip_angle_q16 = KEEP(tfm_est_atan_q16(est_rsh32(tana, 8u)));
-#undef KEEP
+    o->fx_q12 = est_keep(est_mul(f.fx, fz, 24u), keep);
+    o->fy_q12 = est_keep(est_neg(est_mul(f.fy, fz, 24u)), keep);
+    o->mz_q12 = est_keep(est_mul(f.mz, fz, 24u), keep);
+    o->utilization_q16 = est_keep(util, keep);
+    o->mu_q16 = est_keep(est_rsh32(s.mu, 8u), keep);
+    o->slip_ratio_q16 = est_keep(est_rsh32(kappa, 8u), keep);
+    o->slip_angle_q16 = est_keep(tfm_est_atan_q16(est_rsh32(tana, 8u)), keep);
     status |= (uint32_t)TFM_ST_INPUT_CLAMPED & (0u - (uint32_t)(clamped != 0u));
     status |= (uint32_t)TFM_ST_INPUT_INVALID & ~keep;
     o->status = status;
@@ -378,7 +389,7 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                           TFM_IN_VEH_VY, &veh.clamped);
         veh.yaw = clamp_in(in->yaw_rate_q16, -TFM_EST_YAW_MAX_Q16, TFM_EST_YAW_MAX_Q16,
                            TFM_IN_YAW_RATE, &veh.clamped);
-        veh.invalid = (uint32_t)NEED_VEH & ~in->vehicle_valid;
+        veh.invalid = NEED_VEH & ~in->vehicle_valid;
     }
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         est_wheel(est, set, &veh, w, &in->wheel[w], &est->state[w], &out->wheel[w]);

@@ -90,9 +90,9 @@ enum {
     TFM_IN_CAMBER   = 1u << 5,
     TFM_IN_PRESSURE = 1u << 6,
     TFM_IN_MU_ROAD  = 1u << 7,  /**< road friction potential */
-    TFM_IN_VEH_VX   = 1u << 8,  /**< vehicle speed (vehicle mode, shared) */
-    TFM_IN_VEH_VY   = 1u << 9,  /**< vehicle lateral speed (vehicle mode, shared) */
-    TFM_IN_YAW_RATE = 1u << 10  /**< yaw rate (vehicle mode, shared) */
+    TFM_IN_VEH_VX   = 0x100u,   /**< bit 8: vehicle speed (vehicle mode, shared) */
+    TFM_IN_VEH_VY   = 0x200u,   /**< bit 9: vehicle lateral speed (vehicle mode, shared) */
+    TFM_IN_YAW_RATE = 0x400u    /**< bit 10: yaw rate (vehicle mode, shared) */
 };
 
 /** Per-wheel status flags. */
@@ -228,8 +228,10 @@ typedef struct {
     int8_t axis_shift[TFM_EST_AXIS_COUNT];    /**< axis frac_bits - input frac bits */
     uint8_t reserved[3];
     int32_t inv_mu_lo_q16;    /**< 1 / (lowest mu breakpoint), Q16.16: scales peaks and curves toward mu_road = 0 */
-    uint32_t n_mu, n_pressure;/**< strides of the scalar tables */
-    uint32_t n_sr, n_sa;      /**< slip axis lengths of the curve tables (0 if absent) */
+    uint32_t n_mu;            /**< strides of the scalar tables */
+    uint32_t n_pressure;
+    uint32_t n_sr;            /**< slip axis lengths of the curve tables (0 if absent) */
+    uint32_t n_sa;
     uint32_t crc;             /**< CRC-32 of the blob (identifies the calibration) */
 } tfm_est_tables_t;
 

@@ -39,7 +39,7 @@ void tfm_est_curve(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
     int32_t mux = est_sel(neg_k, mxb, mxd);
     f->fx = est_signed(est_mulu_q16(est_max(mux, 0), mu_scale_q24), neg_k);       /* Q8.24 */
     f->fy = est_signed(est_mulu_q16(est_max(muy, 0), mu_scale_q24), (uint32_t)(s->tan_alpha < 0));
-    f->fy = f->fy - camber_py_q20 * 16;
+    f->fy = f->fy - (camber_py_q20 * 16);
     f->mz = est_mul_q16(est_max(trail, 0), f->fy); /* Q8.24 */
     *status |= (uint32_t)TFM_ST_TABLE_EDGE & (0u - (uint32_t)((pk.clamped | pa.clamped) != 0u));
 }

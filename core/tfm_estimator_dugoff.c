@@ -32,7 +32,7 @@ static int32_t dugoff_h(int32_t q, int32_t opk, int32_t r)
 {
     int32_t lambda = est_mulu(q, opk, 24u);                         /* Q16.16 */
     int32_t lc = est_min(lambda, EST_ONE_Q16);
-    return est_mulu_q16(2 * EST_ONE_Q16 - lc, est_min(q, r));       /* Q8.24 */
+    return est_mulu_q16((2 * EST_ONE_Q16) - lc, est_min(q, r));       /* Q8.24 */
 }
 
 void tfm_est_dugoff(const est_slip_t *s, uint32_t combine, est_force_t *f)
@@ -47,7 +47,7 @@ void tfm_est_dugoff(const est_slip_t *s, uint32_t combine, est_force_t *f)
         int32_t qx = est_div_u((uint32_t)s->mu, est_uabs(s->px), 19);
         int32_t qy = est_div_u((uint32_t)s->mu, est_uabs(s->py), 19);
         f->fx = est_mul(s->px, dugoff_h(qx, s->opk, s->r), 20u);
-        f->fy = est_mul(s->py, dugoff_h(qy, EST_ONE_Q16, 1 << 24), 20u);
+        f->fy = est_mul(s->py, dugoff_h(qy, EST_ONE_Q16, EST_ONE_Q24), 20u);
     }
     f->mz = 0;
 }

@@ -19,7 +19,7 @@ int32_t tfm_est_ellipse(est_force_t *f, int32_t fx_lim_brake, int32_t fx_lim_dri
     int32_t limx = est_sel((uint32_t)(f->fx < 0), fx_lim_brake, fx_lim_drive);
     uint64_t ex = (uint64_t)(uint32_t)est_div_u(est_uabs(f->fx), (uint32_t)limx, 16);
     uint64_t ey = (uint64_t)(uint32_t)est_div_u(est_uabs(f->fy), (uint32_t)fy_lim, 16);
-    uint32_t e = est_sqrt_u64(ex * ex + ey * ey);                   /* Q16.16 */
+    uint32_t e = est_sqrt_u64((ex * ex) + (ey * ey));                   /* Q16.16 */
     /* +2 LSB: est_sqrt_u64 truncates (error <= 2 LSB here), so e is never
      * under-estimated and a force on the boundary is always pulled inside */
     int32_t ei = (int32_t)est_umin(e, (uint32_t)INT32_MAX - 2u) + 2;

@@ -52,7 +52,7 @@ void tfm_est_gim(const est_slip_t *s, uint32_t combine, est_force_t *f)
         int32_t zx = est_mulu(est_mulu(kx, s->r, 24u), s->inv3mu, 20u);
         int32_t zy = est_mulu(ky, s->inv3mu, 20u);
         f->fx = est_mul(s->px, gim_ratio(zx, s->r, s->mu, kx), 20u);
-        f->fy = est_mul(s->py, gim_ratio(zy, 1 << 24, s->mu, ky), 20u);
+        f->fy = est_mul(s->py, gim_ratio(zy, EST_ONE_Q24, s->mu, ky), 20u);
     }
     f->mz = 0;
 }

@@ -20,6 +20,7 @@
 #include "tfm_interp.h"
 
 #define EST_ONE_Q16 65536
+#define EST_ONE_Q24 16777216 /* 1.0 in Q8.24 */
 #define EST_INITIALIZED 0x54464D45u /* "TFME" */
 
 /* ---- selects, clamps ------------------------------------------------------ */
@@ -35,7 +36,8 @@ static inline int32_t est_clamp(int32_t x, int32_t lo, int32_t hi)
 static inline int32_t est_sel(uint32_t c, int32_t a, int32_t b)
 {
     uint32_t m = 0u - c;
-    return (int32_t)(((uint32_t)a & m) | ((uint32_t)b & ~m));
+    uint32_t v = ((uint32_t)a & m) | ((uint32_t)b & ~m);
+    return (int32_t)v;
 }
 /** |x| as an unsigned magnitude (|INT32_MIN| = 2^31, exact). */
 static inline uint32_t est_uabs(int32_t x)
@@ -52,12 +54,17 @@ static inline int32_t est_abs(int32_t x)
 static inline int32_t est_signed(int32_t mag, uint32_t neg)
 {
     uint32_t m = 0u - neg;
-    return (int32_t)(((uint32_t)mag ^ m) + neg);
+    uint32_t v = ((uint32_t)mag ^ m) + neg;
+    return (int32_t)v;
 }
-/** -x saturated (-INT32_MIN -> INT32_MAX). */
+/** -x saturated (-INT32_MIN -> INT32_MAX), branch-free: the negation in
+ *  modular uint32_t arithmetic maps INT32_MIN to 2^31, the one value that is
+ *  then decremented to INT32_MAX. */
 static inline int32_t est_neg(int32_t x)
 {
-    return (x == INT32_MIN) ? INT32_MAX : -x;
+    uint32_t u = 0u - (uint32_t)x;
+    u -= (uint32_t)(u == 0x80000000u);
+    return (int32_t)u;
 }
 static inline int32_t est_sat64(int64_t x)
 {
@@ -73,7 +80,9 @@ static inline int64_t est_rsh64(int64_t x, uint32_t k)
 {
     const uint64_t bias = (uint64_t)1 << 62;
     uint64_t u = (uint64_t)x + bias + (((uint64_t)1 << k) >> 1);
-    return (int64_t)(u >> k) - (int64_t)(bias >> k);
+    uint64_t q = u >> k;
+    uint64_t b = bias >> k;
+    return (int64_t)q - (int64_t)b;
 }
 /** (a * b) / 2^k rounded to nearest, ties away from zero (so the product is
  *  exactly odd: mul(-a, b) == -mul(a, b)), saturated; k in 1..62. */
@@ -93,7 +102,8 @@ static inline int32_t est_mul_b(int32_t a, int32_t b, uint32_t k)
     /* = (int32_t)est_rsh64(a b, k) for k <= 32: the low 32 bits of
      * floor((a b + 2^(k-1)) / 2^k) do not depend on the bias (a multiple
      * of 2^32 after the shift), so one SMLAL-friendly unsigned form */
-    uint64_t u = (uint64_t)((int64_t)a * (int64_t)b) + (((uint64_t)1 << k) >> 1);
+    int64_t p = (int64_t)a * (int64_t)b;
+    uint64_t u = (uint64_t)p + (((uint64_t)1 << k) >> 1);
     uint32_t lo = (uint32_t)u;
     uint32_t hi = (uint32_t)(u >> 32);
     /* the low word of u >> k, from 32-bit halves (k in 1..31; k = 32: hi) */
@@ -124,10 +134,11 @@ static inline int32_t est_mulu_q16(int32_t a, int32_t b) { return est_mulu(a, b,
  *  no shift of a negative value). */
 static inline int32_t est_rsh32(int32_t x, uint32_t r)
 {
-    uint32_t u = (uint32_t)x + 0x80000000u + ((1u << r) >> 1);
+    uint32_t u = (uint32_t)x + 0x80000000u + (((uint32_t)1u << r) >> 1);
     /* the bias removed in unsigned arithmetic: for r = 0, (int32_t)u - INT32_MIN
      * overflowed int (found by tests/fuzz/fuzz_blob, frac_bits 1 tables) */
-    return (int32_t)((u >> r) - (0x80000000u >> r));
+    uint32_t v = (u >> r) - (0x80000000u >> r);
+    return (int32_t)v;
 }
 /** x * 2^sh (sh > 0, saturated) or round(x / 2^-sh) (sh < 0); sh in -31..31,
  *  |x| <= 2^30, for a shift that is a calibration constant (an axis or table
@@ -137,7 +148,8 @@ static inline int32_t est_shift_cal(int32_t x, int32_t sh)
 {
     int32_t v;
     if (sh >= 0) {
-        v = est_sat64((int64_t)x * (int64_t)((uint64_t)1 << (uint32_t)est_min(sh, 31)));
+        uint64_t scale = (uint64_t)1 << (uint32_t)est_min(sh, 31);
+        v = est_sat64((int64_t)x * (int64_t)scale);
     } else {
         v = est_rsh32(x, (uint32_t)est_min(-sh, 31));
     }
@@ -151,7 +163,8 @@ static inline int32_t est_shift(int32_t x, int32_t sh)
     uint32_t l = (uint32_t)est_clamp(sh, 0, 31);
     uint32_t r = (uint32_t)est_clamp(-sh, 0, 31);
     int32_t v = est_rsh32(x, r);
-    return est_sat64((int64_t)v * (int64_t)((uint64_t)1 << l));
+    uint64_t scale = (uint64_t)1 << l;
+    return est_sat64((int64_t)v * (int64_t)scale);
 }
 
 /* ---- division (one UDIV, relative error <= ~3e-5) -------------------------- */
@@ -177,7 +190,7 @@ static inline int32_t est_div_u(uint32_t n, uint32_t d, int32_t k)
     uint32_t dz = (uint32_t)(d == 0u);           /* <=> d1 == 0 */
     uint32_t dd = d1 | dz;
     uint32_t q = n1 / dd;
-    uint32_t rem = n1 - q * dd;                  /* < dd <= 2^16 */
+    uint32_t rem = n1 - (q * dd);                 /* < dd <= 2^16 */
     q += (uint32_t)((rem << 1) >= dd);           /* round to nearest, ties up */
     int32_t e = k + (int32_t)ld - 16 - (int32_t)ln;
     uint32_t l = (uint32_t)est_clamp(e, 0, 15);
@@ -221,8 +234,8 @@ static inline uint32_t est_sqrt_u64(uint64_t x)
     /* m = the top 32 bits of x << sh, in 32-bit shifts (s1 = 0 included) */
     uint32_t m = (t << s1) | ((u >> 1) >> (31u - s1));       /* [2^30, 2^32) or 0 */
     uint32_t y = ((m >> 15) + 65536u) / 3u;                  /* >= 21845 */
-    y = (y + m / y) >> 1;
-    y = (y + m / y) >> 1;
+    y = (y + (m / y)) >> 1;
+    y = (y + (m / y)) >> 1;
     y = est_umin(y, 65535u);
     /* sqrt(x) = sqrt(m) 2^(16 - sh/2); y <= 65535, so y 2^16 fits 32 bits
      * and the shift (0..31) needs no 64-bit arithmetic */
@@ -232,7 +245,7 @@ static inline uint32_t est_sqrt_u64(uint64_t x)
 /* ---- internal interfaces -------------------------------------------------- */
 
 /** Table slot of a table id (scalar id - 1, curve id - 32 + 16). */
-#define EST_SLOT(id) (((id) >= 32) ? (uint32_t)((id) - 32 + 16) : (uint32_t)((id) - 1))
+#define EST_SLOT(id) ((((uint32_t)(id)) >= 32u) ? (((uint32_t)(id)) - 16u) : (((uint32_t)(id)) - 1u))
 
 /** Number of scalar table slots (ids 1..16). */
 #define EST_SCALAR_SLOTS 16u
@@ -268,7 +281,8 @@ static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slo
 static inline int32_t tfm_est_scalar(const tfm_est_tables_t *set, uint32_t slot,
                                      const int32_t *raw)
 {
-    return est_rsh32(raw[slot], (uint32_t)(15 - (int32_t)set->shift[slot]));
+    int32_t r = 15 - (int32_t)set->shift[slot];
+    return est_rsh32(raw[slot], (uint32_t)r);
 }
 
 /** tfm_estimator_slip.c */

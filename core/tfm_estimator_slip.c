@@ -61,6 +61,6 @@ int32_t tfm_est_hypot_q16(int32_t a, int32_t b)
 {
     uint64_t ua = est_uabs(a);
     uint64_t ub = est_uabs(b);
-    uint32_t h = est_sqrt_u64(ua * ua + ub * ub);       /* Q(2n) -> Q(n) */
+    uint32_t h = est_sqrt_u64((ua * ua) + (ub * ub));       /* Q(2n) -> Q(n) */
     return (int32_t)est_umin(h, (uint32_t)INT32_MAX);
 }

@@ -14,26 +14,15 @@
 
 #include "tfm_estimator_priv.h"
 
-/* Expected unit of each table slot (0 = slot unused by the table set). */
-static const uint8_t k_table_unit[TFM_EST_TABLE_SLOTS] = {
-    TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_NONE,     /* MU_PEAK_BRAKE/DRIVE/LATERAL */
-    TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_RAD,      /* SLIP_PEAK_BRAKE/DRIVE, ALPHA_PEAK */
-    TFM_UNIT_NONE, TFM_UNIT_PER_RAD, TFM_UNIT_PER_RAD, /* CX, CY, CGAMMA */
-    TFM_UNIT_METRE, TFM_UNIT_METRE,                  /* TRAIL, HALF_LENGTH */
-    TFM_UNIT_METRE, TFM_UNIT_METRE, TFM_UNIT_METRE,  /* RELAX_X, RELAX_Y, ROLLING_RADIUS */
-    TFM_UNIT_NONE, TFM_UNIT_S_PER_M,                 /* MU_STATIC, FRICTION_DECAY */
-    TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_METRE /* curves 32..35 */
-};
-
-static const char *const k_table_name[TFM_EST_TABLE_SLOTS] = {
-    "MU_PEAK_BRAKE", "MU_PEAK_DRIVE", "MU_PEAK_LATERAL", "SLIP_PEAK_BRAKE",
-    "SLIP_PEAK_DRIVE", "ALPHA_PEAK", "CX_NORM", "CY_NORM", "CGAMMA_NORM", "TRAIL",
-    "HALF_LENGTH", "RELAX_X", "RELAX_Y", "ROLLING_RADIUS", "MU_STATIC",
-    "FRICTION_DECAY", "MUX_BRAKE_CURVE", "MUX_DRIVE_CURVE", "MUY_CURVE", "TRAIL_CURVE"
-};
-
 const char *tfm_est_table_name(uint32_t table_id)
 {
+    /* block scope (MISRA 8.9), still one const object in .rodata */
+    static const char *const k_table_name[TFM_EST_TABLE_SLOTS] = {
+        "MU_PEAK_BRAKE", "MU_PEAK_DRIVE", "MU_PEAK_LATERAL", "SLIP_PEAK_BRAKE",
+        "SLIP_PEAK_DRIVE", "ALPHA_PEAK", "CX_NORM", "CY_NORM", "CGAMMA_NORM", "TRAIL",
+        "HALF_LENGTH", "RELAX_X", "RELAX_Y", "ROLLING_RADIUS", "MU_STATIC",
+        "FRICTION_DECAY", "MUX_BRAKE_CURVE", "MUX_DRIVE_CURVE", "MUY_CURVE", "TRAIL_CURVE"
+    };
     const char *name = "unknown";
     if ((table_id >= (uint32_t)TFM_TABLE_SET_SCALAR_FIRST) &&
         (table_id <= (uint32_t)TFM_TABLE_SET_SCALAR_LAST)) {
@@ -52,40 +41,47 @@ static uint32_t required_slots(const tfm_est_config_t *cfg)
 {
     uint32_t m = 0u;
     for (uint32_t id = 1u; id <= 10u; id++) {   /* peaks, slips, stiffnesses, trail */
-        m |= 1u << EST_SLOT(id);
+        m |= (uint32_t)1u << EST_SLOT(id);
     }
     uint32_t table_radius = 0u;
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         table_radius |= (uint32_t)(cfg->rolling_radius_q28[w] == 0);
     }
     if (table_radius != 0u) {
-        m |= 1u << EST_SLOT(TFM_TABLE_ROLLING_RADIUS);
+        m |= (uint32_t)1u << EST_SLOT(TFM_TABLE_ROLLING_RADIUS);
     }
     if (cfg->relaxation != 0u) {
-        m |= (1u << EST_SLOT(TFM_TABLE_RELAX_X)) | (1u << EST_SLOT(TFM_TABLE_RELAX_Y));
+        m |= ((uint32_t)1u << EST_SLOT(TFM_TABLE_RELAX_X)) |
+             ((uint32_t)1u << EST_SLOT(TFM_TABLE_RELAX_Y));
     }
     if (cfg->model == (uint32_t)TFM_EST_MODEL_TABLE) {
         for (uint32_t id = 32u; id <= 35u; id++) {
-            m |= 1u << EST_SLOT(id);
+            m |= (uint32_t)1u << EST_SLOT(id);
         }
     } else {
-        m |= (1u << EST_SLOT(TFM_TABLE_MU_STATIC)) | (1u << EST_SLOT(TFM_TABLE_FRICTION_DECAY));
+        m |= ((uint32_t)1u << EST_SLOT(TFM_TABLE_MU_STATIC)) |
+             ((uint32_t)1u << EST_SLOT(TFM_TABLE_FRICTION_DECAY));
     }
     return m;
 }
 
 static uint32_t slot_id(uint32_t slot)
 {
-    return (slot < 16u) ? (slot + 1u) : (slot - 16u + 32u);
+    uint32_t id = slot + 1u;          /* scalar tables: ids 1..16 */
+    if (slot >= 16u) {
+        id = slot + 16u;              /* curves: slot - 16 + 32 */
+    }
+    return id;
 }
 
 /* Same breakpoints (content) on two axes of one blob. */
 static int32_t same_axis(const tfm_blob_axis_t *a, const tfm_blob_axis_t *b)
 {
     int32_t same = 0;
-    if ((a->axis.length == b->axis.length) && (a->frac_bits == b->frac_bits)) {
-        same = (memcmp(a->axis.breakpoints, b->axis.breakpoints,
-                       (size_t)a->axis.length * sizeof(int32_t)) == 0) ? 1 : 0;
+    if ((a->axis.length == b->axis.length) && (a->frac_bits == b->frac_bits) &&
+        (memcmp(a->axis.breakpoints, b->axis.breakpoints,
+                (size_t)a->axis.length * sizeof(int32_t)) == 0)) {
+        same = 1;
     }
     return same;
 }
@@ -108,6 +104,16 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
                                              TFM_QTY_PRESSURE};
     static const uint32_t k_scalar_unit[3] = {TFM_UNIT_NEWTON, TFM_UNIT_NONE, TFM_UNIT_KPA};
     static const int32_t k_input_frac[TFM_EST_AXIS_COUNT] = {12, 16, 16, 16, 16};
+    /* Expected unit of each table slot (0 = slot unused by the table set). */
+    static const uint8_t k_table_unit[TFM_EST_TABLE_SLOTS] = {
+        TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_NONE,     /* MU_PEAK_BRAKE/DRIVE/LATERAL */
+        TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_RAD,      /* SLIP_PEAK_BRAKE/DRIVE, ALPHA_PEAK */
+        TFM_UNIT_NONE, TFM_UNIT_PER_RAD, TFM_UNIT_PER_RAD, /* CX, CY, CGAMMA */
+        TFM_UNIT_METRE, TFM_UNIT_METRE,                  /* TRAIL, HALF_LENGTH */
+        TFM_UNIT_METRE, TFM_UNIT_METRE, TFM_UNIT_METRE,  /* RELAX_X, RELAX_Y, ROLLING_RADIUS */
+        TFM_UNIT_NONE, TFM_UNIT_S_PER_M,                 /* MU_STATIC, FRICTION_DECAY */
+        TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_METRE /* curves 32..35 */
+    };
     tfm_blob_axis_t seen[TFM_EST_AXIS_COUNT];
     uint32_t have[TFM_EST_AXIS_COUNT] = {0u, 0u, 0u, 0u, 0u};
     uint32_t need = required_slots(cfg);
@@ -118,58 +124,48 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
     for (uint32_t slot = 0u; (slot < TFM_EST_TABLE_SLOTS) && (st == TFM_EST_OK); slot++) {
         tfm_blob_table_t t;
         uint32_t id = slot_id(slot);
-        if ((need & (1u << slot)) == 0u) {
-            continue;
-        }
-        if (tfm_blob_find_table(blob, id, &t) != 0) {
+        if ((need & ((uint32_t)1u << slot)) == 0u) {
+            /* not needed by this configuration: data stays NULL */
+        } else if (tfm_blob_find_table(blob, id, &t) != 0) {
             st = fail(detail, TFM_EST_ERR_MISSING_TABLE, id, 0u);
-            break;
-        }
-        if (t.dims != 3u) {
+        } else if (t.dims != 3u) {
             st = fail(detail, TFM_EST_ERR_TABLE_DIMS, id, 0u);
-            break;
-        }
-        if (t.unit != (uint32_t)k_table_unit[slot]) {
+        } else if (t.unit != (uint32_t)k_table_unit[slot]) {
             st = fail(detail, TFM_EST_ERR_TABLE_UNIT, id, 0u);
-            break;
-        }
-        if ((slot < 16u) && (t.frac_bits == 0u)) {
+        } else if ((slot < 16u) && (t.frac_bits == 0u)) {
             st = fail(detail, TFM_EST_ERR_TABLE_QFORMAT, id, 0u);
-            break;
-        }
-        for (uint32_t k = 0u; k < 3u; k++) {
-            tfm_blob_axis_t ax;
-            uint32_t qty = k_scalar_qty[k];
-            uint32_t unit = k_scalar_unit[k];
-            uint32_t aslot = k;
-            if ((slot >= 16u) && (k == 2u)) {
-                uint32_t angle = (uint32_t)((id == (uint32_t)TFM_TABLE_MUY_CURVE) ||
-                                            (id == (uint32_t)TFM_TABLE_TRAIL_CURVE));
-                qty = (angle != 0u) ? (uint32_t)TFM_QTY_SLIP_ANGLE : (uint32_t)TFM_QTY_SLIP_RATIO;
-                unit = (angle != 0u) ? (uint32_t)TFM_UNIT_RAD : (uint32_t)TFM_UNIT_NONE;
-                aslot = (angle != 0u) ? (uint32_t)TFM_EST_AXIS_SLIP_ANGLE
-                                      : (uint32_t)TFM_EST_AXIS_SLIP_RATIO;
+        } else {
+            /* the three axes; the loop stops at the first error (st) */
+            for (uint32_t k = 0u; (k < 3u) && (st == TFM_EST_OK); k++) {
+                tfm_blob_axis_t ax;
+                uint32_t qty = k_scalar_qty[k];
+                uint32_t unit = k_scalar_unit[k];
+                uint32_t aslot = k;
+                if ((slot >= 16u) && (k == 2u)) {
+                    uint32_t angle = (uint32_t)((id == (uint32_t)TFM_TABLE_MUY_CURVE) ||
+                                                (id == (uint32_t)TFM_TABLE_TRAIL_CURVE));
+                    qty = (angle != 0u) ? (uint32_t)TFM_QTY_SLIP_ANGLE : (uint32_t)TFM_QTY_SLIP_RATIO;
+                    unit = (angle != 0u) ? (uint32_t)TFM_UNIT_RAD : (uint32_t)TFM_UNIT_NONE;
+                    aslot = (angle != 0u) ? (uint32_t)TFM_EST_AXIS_SLIP_ANGLE
+                                          : (uint32_t)TFM_EST_AXIS_SLIP_RATIO;
+                }
+                if ((tfm_blob_axis(blob, t.axis_index[k], &ax) != 0) || (ax.quantity != qty) ||
+                    (ax.unit != unit)) {
+                    st = fail(detail, TFM_EST_ERR_TABLE_AXIS, id, k);
+                } else if (have[aslot] == 0u) {
+                    seen[aslot] = ax;
+                    have[aslot] = 1u;
+                } else if (same_axis(&seen[aslot], &ax) == 0) {
+                    st = fail(detail, TFM_EST_ERR_AXIS_MISMATCH, id, k);
+                } else {
+                    /* shared axis, same breakpoints */
+                }
             }
-            if ((tfm_blob_axis(blob, t.axis_index[k], &ax) != 0) || (ax.quantity != qty) ||
-                (ax.unit != unit)) {
-                st = fail(detail, TFM_EST_ERR_TABLE_AXIS, id, k);
-                break;
-            }
-            if (have[aslot] == 0u) {
-                seen[aslot] = ax;
-                have[aslot] = 1u;
-            } else if (same_axis(&seen[aslot], &ax) == 0) {
-                st = fail(detail, TFM_EST_ERR_AXIS_MISMATCH, id, k);
-                break;
-            } else {
-                /* shared axis, same breakpoints */
+            if (st == TFM_EST_OK) {
+                set->data[slot] = t.data;
+                set->shift[slot] = (int8_t)(16 - (int32_t)t.frac_bits);
             }
         }
-        if (st != TFM_EST_OK) {
-            break;
-        }
-        set->data[slot] = t.data;
-        set->shift[slot] = (int8_t)(16 - (int32_t)t.frac_bits);
     }
     if (st == TFM_EST_OK) {
         for (uint32_t a = 0u; a < TFM_EST_AXIS_COUNT; a++) {
@@ -201,15 +197,17 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
 {
     const uint32_t n2 = set->n_pressure;
     const uint32_t s0 = set->n_mu * n2;
-    const uint32_t base = (p_load->index * set->n_mu + p_mu->index) * n2 + p_pressure->index;
+    const uint32_t base = (((p_load->index * set->n_mu) + p_mu->index) * n2) + p_pressure->index;
     /* load x mu weights in Q0.15 summing to exactly 32768, then split by the
      * pressure fraction so every pair sums to its 2-D weight (exact total) */
-    const uint32_t f0 = p_load->fraction, g0 = 65536u - f0;
-    const uint32_t f1 = p_mu->fraction, g1 = 65536u - f1;
+    const uint32_t f0 = p_load->fraction;
+    const uint32_t g0 = 65536u - f0;
+    const uint32_t f1 = p_mu->fraction;
+    const uint32_t g1 = 65536u - f1;
     const uint32_t f2 = p_pressure->fraction;               /* UQ0.16 */
-    int32_t w11 = (int32_t)(((uint64_t)f0 * f1 + 65536u) >> 17);
-    int32_t w10 = (int32_t)(((uint64_t)f0 * g1 + 65536u) >> 17);
-    int32_t w01 = (int32_t)(((uint64_t)g0 * f1 + 65536u) >> 17);
+    int32_t w11 = (int32_t)((((uint64_t)f0 * f1) + 65536u) >> 17);
+    int32_t w10 = (int32_t)((((uint64_t)f0 * g1) + 65536u) >> 17);
+    int32_t w01 = (int32_t)((((uint64_t)g0 * f1) + 65536u) >> 17);
     int32_t w00 = 32768 - w11 - w10 - w01; /* may be -1 after rounding */
     /* h = round(w f2 / 2^16), ties up, in 32 bits: w in -1..32768 and f2 in
      * 0..65536, so w f2 + 2^16 + 2^15 lies in [2^15, 2^31 + 3 2^15] and the
@@ -218,7 +216,10 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
     int32_t h01 = (int32_t)((((uint32_t)w01 * f2) + 98304u) >> 16) - 1;
     int32_t h10 = (int32_t)((((uint32_t)w10 * f2) + 98304u) >> 16) - 1;
     int32_t h11 = (int32_t)((((uint32_t)w11 * f2) + 98304u) >> 16) - 1;
-    const int32_t c0 = w00 - h00, c2 = w01 - h01, c4 = w10 - h10, c6 = w11 - h11;
+    const int32_t c0 = w00 - h00;
+    const int32_t c2 = w01 - h01;
+    const int32_t c4 = w10 - h10;
+    const int32_t c6 = w11 - h11;
 
     /* exact int32 sums (|value x weight| <= 2^15 x 2^15, weights sum to
      * 2^15): any order of the terms gives the same bits */
