@@ -383,7 +383,8 @@ COV_GATE_FILES := core/tfm_crc32.c core/tfm_fixp.c core/tfm_interp.c core/tfm_bl
     can/tfm_can_codec.c can/tfm_can_msgs.c can/tfm_can_rx.c \
     core/tfm_estimator_curve.c \
     core/tfm_estimator_dugoff.c core/tfm_estimator_ellipse.c core/tfm_estimator_gim.c \
-    core/tfm_estimator_slip.c core/tfm_estimator.c core/tfm_estimator_tables.c
+    core/tfm_estimator_slip.c core/tfm_estimator.c core/tfm_estimator_tables.c \
+    core/tfm_estimator_priv.h
 coverage: deps-test deps-cov $(COV_TESTS)
 	@scripts/coverage.sh $(BUILD) $(COV_TESTS)
 test-coverage: deps-test deps-cov $(COV_TESTS)

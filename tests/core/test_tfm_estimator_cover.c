@@ -7,7 +7,7 @@
  * Broken blobs are made by editing a validated copy of the synthetic set in
  * place (descriptors are read byte by byte at every call, so the edit is
  * seen without re-validation; the ECU never does this, it only lets the
- * tests reach checks a valid blob cannot fail). */
+ * tests reach checks a valid blob cannot fail); est_neg of the private helpers. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -19,6 +19,7 @@
 
 #include "tfm_estimator.h"
 #include "tfm_synth_tables.h"
+#include "tfm_estimator_priv.h" /* est_neg */
 
 #define EXTRA 512u
 
@@ -134,6 +135,22 @@ static void expect_init(const tfm_blob_t *b, const tfm_est_config_t *cfg, tfm_es
 }
 
 /* ---- names ---- */
+
+/* est_neg: saturating negation without a branch; INT32_MIN is the one
+ * value whose negation does not fit (the step's Fy = -fy Fz relies on it
+ * never wrapping). */
+static void test_est_neg(void **st)
+{
+    (void)st;
+    assert_int_equal(est_neg(INT32_MIN), INT32_MAX);
+    assert_int_equal(est_neg(INT32_MIN + 1), INT32_MAX);
+    assert_int_equal(est_neg(INT32_MAX), -INT32_MAX);
+    assert_int_equal(est_neg(0), 0);
+    assert_int_equal(est_neg(1), -1);
+    assert_int_equal(est_neg(-1), 1);
+    assert_int_equal(est_neg(123456789), -123456789);
+    assert_int_equal(est_neg(-123456789), 123456789);
+}
 
 static void test_names(void **st)
 {
@@ -584,6 +601,7 @@ static void test_lateral_output_saturation(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_est_neg),
         cmocka_unit_test(test_names),
         cmocka_unit_test(test_null_args),
         cmocka_unit_test(test_calibrate_paths),
