@@ -191,6 +191,14 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
     return st;
 }
 
+#if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
+/* Two int16 weights (-32768 .. 32767) in one word: lo in bits 0..15, hi in 16..31. */
+static inline uint32_t est_pack16(int32_t lo, int32_t hi)
+{
+    return ((uint32_t)lo & 0xFFFFu) | ((uint32_t)hi << 16);
+}
+#endif
+
 void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
                      const tfm_prelookup_t *p_mu, const tfm_prelookup_t *p_pressure,
                      int32_t raw[EST_SCALAR_SLOTS])
@@ -223,6 +231,44 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
 
     /* exact int32 sums (|value x weight| <= 2^15 x 2^15, weights sum to
      * 2^15): any order of the terms gives the same bits */
+#if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
+    /* Cortex-M4 DSP: the two pressure neighbours p[0], p[1] are adjacent
+     * int16 values, read as one (unaligned) 32-bit word and multiplied by a
+     * packed weight pair with SMLAD (two signed 16 x 16 products added to
+     * the accumulator).  A weight can be 32768 (on a grid point), which does
+     * not fit int16, so the negated weights (-32768 .. 1) are packed and the
+     * sum is negated at the end: the same exact integer as the plain sum of
+     * the host path below (no partial sum leaves int32), so host and M4 give
+     * the same bits. */
+    const uint32_t wp = est_pack16(-c0, -h00);
+    const uint32_t wq = est_pack16(-c2, -h01);
+    const uint32_t wt = est_pack16(-c4, -h10);
+    const uint32_t wu = est_pack16(-c6, -h11);
+    const uint32_t oq = n2 * 2u;          /* byte offsets of the other rows */
+    const uint32_t ot = s0 * 2u;
+    const uint32_t ou = ot + oq;
+    for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
+        const int16_t *d = set->data[slot];
+        int32_t s = 0;
+        if (d != NULL) {            /* the configuration's tables: constant per blob */
+            const uint8_t *b = (const uint8_t *)&d[base];
+            uint32_t vp;
+            uint32_t vq;
+            uint32_t vt;
+            uint32_t vu;
+            (void)memcpy(&vp, b, 4u);
+            (void)memcpy(&vq, &b[oq], 4u);
+            (void)memcpy(&vt, &b[ot], 4u);
+            (void)memcpy(&vu, &b[ou], 4u);
+            int32_t acc = __builtin_arm_smuad((int)vp, (int)wp);
+            acc = __builtin_arm_smlad((int)vq, (int)wq, acc);
+            acc = __builtin_arm_smlad((int)vt, (int)wt, acc);
+            acc = __builtin_arm_smlad((int)vu, (int)wu, acc);
+            s = -acc;
+        }
+        raw[slot] = s;
+    }
+#else
     for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
@@ -242,4 +288,5 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
         }
         raw[slot] = s;
     }
+#endif
 }
