@@ -171,6 +171,18 @@ static int32_t clamp_in(int32_t x, int32_t lo, int32_t hi, uint32_t bit, uint32_
     return y;
 }
 
+/** Largest peak friction taken from the tables, Q16.16 (just under 32). */
+#define EST_MU_PEAK_MAX_Q16 ((32 * EST_ONE_Q16) - 1)
+
+/** (a * b) / 2^16 rounded, for 0 <= a < 2^21 and 0 <= b <= 2^24: the
+ *  product is below 2^45, so the result (< 2^29 + 1) needs no saturation. */
+static inline int32_t est_mulu_b16(int32_t a, int32_t b)
+{
+    uint64_t p = ((uint64_t)(uint32_t)a * (uint64_t)(uint32_t)b) + 32768u;
+    uint32_t r = (uint32_t)(p >> 16);
+    return (int32_t)r;
+}
+
 /** v if keep is all ones, 0 if keep is 0 (outputs of an invalid input). */
 static inline int32_t est_keep(int32_t v, uint32_t keep)
 {
@@ -265,9 +277,12 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     /* ---- friction limits ---- */
     /* limits per unit Fz in Q8.24 (small friction keeps its precision) */
     int32_t mu_scale = est_min(est_mulu(mu_road, set->inv_mu_lo_q16, 8u), EST_ONE_Q24); /* Q8.24 */
-    int32_t lim_b = est_mulu_q16(est_max(mupk_b, 0), mu_scale);                  /* Q8.24 */
-    int32_t lim_d = est_mulu_q16(est_max(mupk_d, 0), mu_scale);
-    int32_t lim_l = est_mulu_q16(est_max(mupk_l, 0), mu_scale);
+    /* the peaks clamped to [0, 32) (no tire is near: mu <= ~3), so the
+     * limits stay below 2^29 (Q8.24) and their product needs no saturation
+     * (a saturating 64-bit select compiles to a data-dependent branch) */
+    int32_t lim_b = est_mulu_b16(est_clamp(mupk_b, 0, EST_MU_PEAK_MAX_Q16), mu_scale); /* Q8.24 */
+    int32_t lim_d = est_mulu_b16(est_clamp(mupk_d, 0, EST_MU_PEAK_MAX_Q16), mu_scale);
+    int32_t lim_l = est_mulu_b16(est_clamp(mupk_l, 0, EST_MU_PEAK_MAX_Q16), mu_scale);
 
     /* outputs that depend on the tables only, written now so their values
      * do not stay live (register pressure) through the model */

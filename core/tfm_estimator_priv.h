@@ -143,13 +143,22 @@ static inline int32_t est_rsh32(int32_t x, uint32_t r)
 /** x * 2^sh (sh > 0, saturated) or round(x / 2^-sh) (sh < 0); sh in -31..31,
  *  |x| <= 2^30, for a shift that is a calibration constant (an axis or table
  *  Q format): the branch depends on the blob, never on x, so the instruction
- *  count is constant for a given calibration. */
+ *  count is constant for a given calibration.  The left shift saturates in
+ *  32 bits (x outside [-2^(31-sh), 2^(31-sh) - 1] -> INT32_MIN / INT32_MAX,
+ *  selects, no 64-bit product): the same values as est_sat64(x 2^sh). */
 static inline int32_t est_shift_cal(int32_t x, int32_t sh)
 {
     int32_t v;
     if (sh >= 0) {
-        uint64_t scale = (uint64_t)1 << (uint32_t)est_min(sh, 31);
-        v = est_sat64((int64_t)x * (int64_t)scale);
+        uint32_t l = (uint32_t)est_min(sh, 31);
+        uint32_t uhi = 0x7FFFFFFFu >> l;
+        int32_t hi = (int32_t)uhi;          /* largest x whose x 2^l fits */
+        int32_t lo = -hi - 1;               /* smallest: -2^(31-l) */
+        /* clamp, shift, and for x > hi fill the low l bits: INT32_MAX
+         * (the mask form keeps gcc from branching on x) */
+        uint32_t low = ((uint32_t)1u << l) - 1u;
+        uint32_t u = ((uint32_t)est_clamp(x, lo, hi) << l) | ((0u - (uint32_t)(x > hi)) & low);
+        v = (int32_t)u;
     } else {
         v = est_rsh32(x, (uint32_t)est_min(-sh, 31));
     }
@@ -269,10 +278,9 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
 static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slot,
                                        const int32_t *raw, int32_t out_frac)
 {
-    /* raw is the value in Q(fb + 15) (fb = 16 - shift); to Q(out_frac) */
-    /* branch-free est_shift (est_shift_cal's saturating path compiles to a
-     * data-dependent branch here) */
-    return est_shift(raw[slot], out_frac - 31 + (int32_t)set->shift[slot]);
+    /* raw is the value in Q(fb + 15) (fb = 16 - shift); to Q(out_frac); the
+     * shift is a calibration constant (est_shift_cal: select-only paths) */
+    return est_shift_cal(raw[slot], out_frac - 31 + (int32_t)set->shift[slot]);
 }
 /** Value of a scalar table from its trilinear sum, Q16.16: as
  *  tfm_est_scalar_q(.., 16) for the scalar tables, whose frac_bits are >= 1

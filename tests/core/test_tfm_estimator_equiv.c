@@ -3,7 +3,7 @@
  * earlier forms.  This test keeps the earlier forms as references and
  * requires bit-identical results on exhaustive ranges and on deterministic
  * pseudo-random operands (edge values included): est_div_u, est_sqrt_u64,
- * est_mul, est_mul_b, est_mulu, est_mul_frac16 and the 32-bit pressure split of the cell
+ * est_mul, est_mul_b, est_mulu, est_mul_frac16, est_shift_cal and the 32-bit pressure split of the cell
  * weights (tfm_est_scalars). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -79,6 +79,18 @@ static int32_t ref_mul(int32_t a, int32_t b, uint32_t k)
     u = (u + (((uint64_t)1 << k) >> 1)) >> k;
     u = (u > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : u;
     return est_signed((int32_t)u, (uint32_t)(p < 0));
+}
+
+/* est_shift_cal before the 32-bit saturating left shift */
+static int32_t ref_shift_cal(int32_t x, int32_t sh)
+{
+    int32_t v;
+    if (sh >= 0) {
+        v = est_sat64((int64_t)x * (int64_t)((uint64_t)1 << (uint32_t)est_min(sh, 31)));
+    } else {
+        v = est_rsh32(x, (uint32_t)est_min(-sh, 31));
+    }
+    return v;
 }
 
 /* ---- operands ------------------------------------------------------------- */
@@ -228,6 +240,35 @@ static void mulu_matches_reference(void **st)
     }
 }
 
+static void shift_cal_matches_reference(void **st)
+{
+    (void)st;
+    for (int32_t sh = 0; sh <= 31; sh++) {
+        /* every x around the saturation thresholds +-2^(31-sh), and 0, +-1 */
+        int64_t edge = (int64_t)1 << (31 - sh);
+        for (int64_t d = -40; d <= 40; d++) {
+            const int64_t xs[4] = {edge + d, -edge + d, d, INT32_MAX + d};
+            for (int i = 0; i < 4; i++) {
+                if ((xs[i] >= INT32_MIN) && (xs[i] <= INT32_MAX)) {
+                    int32_t x = (int32_t)xs[i];
+                    assert_int_equal(est_shift_cal(x, sh), ref_shift_cal(x, sh));
+                }
+            }
+        }
+        for (long i = 0; i < N_RANDOM / 32; i++) {
+            int32_t x = (int32_t)pick();
+            assert_int_equal(est_shift_cal(x, sh), ref_shift_cal(x, sh));
+        }
+    }
+    /* right shifts (|x| <= 2^30, the documented range) */
+    for (int32_t sh = -31; sh < 0; sh++) {
+        for (long i = 0; i < N_RANDOM / 32; i++) {
+            int32_t x = (int32_t)(pick() & 0x7FFFFFFFu) - (1 << 30);
+            assert_int_equal(est_shift_cal(x, sh), ref_shift_cal(x, sh));
+        }
+    }
+}
+
 static void mul_frac16_matches_mul_q16(void **st)
 {
     (void)st;
@@ -272,6 +313,7 @@ int main(void)
         cmocka_unit_test(mul_b_matches_reference),
         cmocka_unit_test(mul_matches_reference),
         cmocka_unit_test(mulu_matches_reference),
+        cmocka_unit_test(shift_cal_matches_reference),
         cmocka_unit_test(mul_frac16_matches_mul_q16),
         cmocka_unit_test(weight_split_matches_rsh64),
     };
