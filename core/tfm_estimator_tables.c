@@ -191,6 +191,53 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
     return st;
 }
 
+/* Scalar slots of the tables every configuration needs (ids 1..10). */
+#define EST_ALWAYS_SLOTS 10u
+
+#if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
+/* Trilinear sum of one table at the cell (see tfm_est_scalars): four
+ * unaligned 32-bit reads of the pressure pairs and four dual MACs with the
+ * negated packed weights; returns the sum (the negation undone). */
+static inline int32_t cell_sum_dsp(const int16_t *d, uint32_t base, uint32_t oq, uint32_t ot,
+                                   uint32_t ou, uint32_t wp, uint32_t wq, uint32_t wt,
+                                   uint32_t wu)
+{
+    const uint8_t *b = (const uint8_t *)&d[base];
+    uint32_t vp;
+    uint32_t vq;
+    uint32_t vt;
+    uint32_t vu;
+    (void)memcpy(&vp, b, 4u);
+    (void)memcpy(&vq, &b[oq], 4u);
+    (void)memcpy(&vt, &b[ot], 4u);
+    (void)memcpy(&vu, &b[ou], 4u);
+    int32_t acc = __builtin_arm_smuad((int)vp, (int)wp);
+    acc = __builtin_arm_smlad((int)vq, (int)wq, acc);
+    acc = __builtin_arm_smlad((int)vt, (int)wt, acc);
+    acc = __builtin_arm_smlad((int)vu, (int)wu, acc);
+    return -acc;
+}
+#else
+/* Trilinear sum of one table at the cell p (see tfm_est_scalars). */
+static inline int32_t cell_sum(const int16_t *p, uint32_t n2, uint32_t s0, int32_t c0,
+                               int32_t h00, int32_t c2, int32_t h01, int32_t c4, int32_t h10,
+                               int32_t c6, int32_t h11)
+{
+    const int16_t *q = &p[n2];
+    const int16_t *t = &p[s0];
+    const int16_t *u = &t[n2];
+    int32_t s = (int32_t)p[0] * c0;
+    s += (int32_t)p[1] * h00;
+    s += (int32_t)q[0] * c2;
+    s += (int32_t)q[1] * h01;
+    s += (int32_t)t[0] * c4;
+    s += (int32_t)t[1] * h10;
+    s += (int32_t)u[0] * c6;
+    s += (int32_t)u[1] * h11;
+    return s;
+}
+#endif
+
 #if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
 /* Two int16 weights (-32768 .. 32767) in one word: lo in bits 0..15, hi in 16..31. */
 static inline uint32_t est_pack16(int32_t lo, int32_t hi)
@@ -247,44 +294,32 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
     const uint32_t oq = n2 * 2u;          /* byte offsets of the other rows */
     const uint32_t ot = s0 * 2u;
     const uint32_t ou = ot + oq;
-    for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
+    /* slots 0..9 (ids 1..10) are required by every configuration
+     * (required_slots), so present in any initialized set: no test */
+    for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
+        raw[slot] = cell_sum_dsp(set->data[slot], base, oq, ot, ou, wp, wq, wt, wu);
+    }
+    raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
+    for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            const uint8_t *b = (const uint8_t *)&d[base];
-            uint32_t vp;
-            uint32_t vq;
-            uint32_t vt;
-            uint32_t vu;
-            (void)memcpy(&vp, b, 4u);
-            (void)memcpy(&vq, &b[oq], 4u);
-            (void)memcpy(&vt, &b[ot], 4u);
-            (void)memcpy(&vu, &b[ou], 4u);
-            int32_t acc = __builtin_arm_smuad((int)vp, (int)wp);
-            acc = __builtin_arm_smlad((int)vq, (int)wq, acc);
-            acc = __builtin_arm_smlad((int)vt, (int)wt, acc);
-            acc = __builtin_arm_smlad((int)vu, (int)wu, acc);
-            s = -acc;
+            s = cell_sum_dsp(d, base, oq, ot, ou, wp, wq, wt, wu);
         }
         raw[slot] = s;
     }
 #else
-    for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
+    /* slots 0..9 (ids 1..10) are required by every configuration
+     * (required_slots), so present in any initialized set: no test */
+    for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
+        raw[slot] = cell_sum(&set->data[slot][base], n2, s0, c0, h00, c2, h01, c4, h10, c6, h11);
+    }
+    raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
+    for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            const int16_t *p = &d[base];
-            const int16_t *q = &p[n2];
-            const int16_t *t = &p[s0];
-            const int16_t *u = &t[n2];
-            s = (int32_t)p[0] * c0;
-            s += (int32_t)p[1] * h00;
-            s += (int32_t)q[0] * c2;
-            s += (int32_t)q[1] * h01;
-            s += (int32_t)t[0] * c4;
-            s += (int32_t)t[1] * h10;
-            s += (int32_t)u[0] * c6;
-            s += (int32_t)u[1] * h11;
+            s = cell_sum(&d[base], n2, s0, c0, h00, c2, h01, c4, h10, c6, h11);
         }
         raw[slot] = s;
     }
