@@ -183,13 +183,6 @@ static inline int32_t est_mulu_b16(int32_t a, int32_t b)
     return (int32_t)r;
 }
 
-/** v if keep is all ones, 0 if keep is 0 (outputs of an invalid input). */
-static inline int32_t est_keep(int32_t v, uint32_t keep)
-{
-    uint32_t u = (uint32_t)v & keep;
-    return (int32_t)u;
-}
-
 static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw)
 {
     return tfm_est_scalar(t, EST_SLOT(id), raw);
@@ -312,29 +305,13 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t kappa = est_clamp(est_mul(vsx, inv_d, 24u), -EST_ONE_Q24, TFM_EST_KAPPA_MAX_Q16 * 256);
     int32_t tana = est_clamp(est_mul(vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
                              TFM_EST_TAN_ALPHA_MAX_Q16 * 256);
-    if (cfg->relaxation != 0u) {
-        int32_t sgx = est_clamp(scalar(set, TFM_TABLE_RELAX_X, raw), cfg->relax_min_q16,
-                                10 * EST_ONE_Q16);
-        int32_t sgy = est_clamp(scalar(set, TFM_TABLE_RELAX_Y, raw), cfg->relax_min_q16,
-                                10 * EST_ONE_Q16);
-        /* gain D dt / sigma with dt = 1 ms, capped at 1 (exact step) */
-        int32_t gx = est_min(est_div_u((uint32_t)D, (uint32_t)sgx * 1000u, 16), EST_ONE_Q16);
-        int32_t gy = est_min(est_div_u((uint32_t)D, (uint32_t)sgy * 1000u, 16), EST_ONE_Q16);
-        /* state in Q4.28 so small gains still converge to the last LSB
-         * (est_mul_frac16 = est_mul_q16 for the gain in [0, 1]) */
-        int32_t kr = est_sat64((int64_t)state->kappa_q28 +
-                     est_mul_frac16(est_sat64(((int64_t)kappa * 16) - state->kappa_q28), gx));
-        int32_t tr = est_sat64((int64_t)state->tan_alpha_q28 +
-                     est_mul_frac16(est_sat64(((int64_t)tana * 16) - state->tan_alpha_q28), gy));
-        kr = est_clamp(kr, -EST_ONE_Q16 * 4096, (TFM_EST_KAPPA_MAX_Q16 * 4096) - 1);
-        tr = est_clamp(tr, -TFM_EST_TAN_ALPHA_MAX_Q16 * 4096, TFM_EST_TAN_ALPHA_MAX_Q16 * 4096);
-        state->kappa_q28 = est_keep(kr, keep);   /* invalid: restart from 0 */
-        state->tan_alpha_q28 = est_keep(tr, keep);
-        kappa = est_rsh32(kr, 4u);                            /* Q8.24 */
-        tana = est_rsh32(tr, 4u);
-    }
     s.kappa = kappa;
     s.tan_alpha = tana;
+    if (cfg->relaxation != 0u) {
+        tfm_est_relax(set, cfg, raw, D, keep, state, &s);
+        kappa = s.kappa;
+        tana = s.tan_alpha;
+    }
     s.px = est_mul(cx, kappa, 20u);                          /* Q12.20 */
     int32_t camber_py = est_mul(cg, camber, 12u);            /* Q12.20 */
     s.py = est_mul(cy, tana, 20u) - camber_py;               /* Q12.20 */

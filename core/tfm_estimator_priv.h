@@ -39,6 +39,12 @@ static inline int32_t est_sel(uint32_t c, int32_t a, int32_t b)
     uint32_t v = ((uint32_t)a & m) | ((uint32_t)b & ~m);
     return (int32_t)v;
 }
+/** v if keep is all ones, 0 if keep is 0 (outputs of an invalid input). */
+static inline int32_t est_keep(int32_t v, uint32_t keep)
+{
+    uint32_t u = (uint32_t)v & keep;
+    return (int32_t)u;
+}
 /** |x| as an unsigned magnitude (|INT32_MIN| = 2^31, exact). */
 static inline uint32_t est_uabs(int32_t x)
 {
@@ -320,6 +326,18 @@ typedef struct {
     int32_t fy;  /**< Q8.24 */
     int32_t mz;  /**< Q8.24, m */
 } est_force_t;
+
+/**
+ * First-order relaxation-length dynamics of slip for one 1 ms step
+ * (Pacejka 2012, sec. 7.2: sigma dk'/dt + |Vx| k' = |Vx| k, discretized
+ * exactly as k' += min(D dt / sigma, 1) (k - k')): s->kappa and
+ * s->tan_alpha (Q8.24) in, the relaxed values out; the state (Q4.28) is
+ * advanced, or restarted from 0 when keep is 0 (invalid input).  D is the
+ * slip denominator (m/s, Q16.16), sigma the RELAX_X / RELAX_Y tables
+ * clamped to relax_min .. 10 m.  (tfm_estimator_slip.c)
+ */
+void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg, const int32_t *raw,
+                   int32_t D, uint32_t keep, tfm_est_wheel_state_t *state, est_slip_t *s);
 
 /** tfm_estimator_dugoff.c */
 void tfm_est_dugoff(const est_slip_t *s, uint32_t combine, est_force_t *f);

@@ -64,3 +64,29 @@ int32_t tfm_est_hypot_q16(int32_t a, int32_t b)
     uint32_t h = est_sqrt_u64((ua * ua) + (ub * ub));       /* Q(2n) -> Q(n) */
     return (int32_t)est_umin(h, (uint32_t)INT32_MAX);
 }
+
+void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg, const int32_t *raw,
+                   int32_t D, uint32_t keep, tfm_est_wheel_state_t *state, est_slip_t *s)
+{
+    int32_t kappa = s->kappa;
+    int32_t tana = s->tan_alpha;
+    int32_t sgx = est_clamp(tfm_est_scalar(set, EST_SLOT(TFM_TABLE_RELAX_X), raw),
+                            cfg->relax_min_q16, 10 * EST_ONE_Q16);
+    int32_t sgy = est_clamp(tfm_est_scalar(set, EST_SLOT(TFM_TABLE_RELAX_Y), raw),
+                            cfg->relax_min_q16, 10 * EST_ONE_Q16);
+    /* gain D dt / sigma with dt = 1 ms, capped at 1 (exact step) */
+    int32_t gx = est_min(est_div_u((uint32_t)D, (uint32_t)sgx * 1000u, 16), EST_ONE_Q16);
+    int32_t gy = est_min(est_div_u((uint32_t)D, (uint32_t)sgy * 1000u, 16), EST_ONE_Q16);
+    /* state in Q4.28 so small gains still converge to the last LSB
+     * (est_mul_frac16 = est_mul_q16 for the gain in [0, 1]) */
+    int32_t kr = est_sat64((int64_t)state->kappa_q28 +
+                 est_mul_frac16(est_sat64(((int64_t)kappa * 16) - state->kappa_q28), gx));
+    int32_t tr = est_sat64((int64_t)state->tan_alpha_q28 +
+                 est_mul_frac16(est_sat64(((int64_t)tana * 16) - state->tan_alpha_q28), gy));
+    kr = est_clamp(kr, -EST_ONE_Q16 * 4096, (TFM_EST_KAPPA_MAX_Q16 * 4096) - 1);
+    tr = est_clamp(tr, -TFM_EST_TAN_ALPHA_MAX_Q16 * 4096, TFM_EST_TAN_ALPHA_MAX_Q16 * 4096);
+    state->kappa_q28 = est_keep(kr, keep);   /* invalid: restart from 0 */
+    state->tan_alpha_q28 = est_keep(tr, keep);
+    s->kappa = est_rsh32(kr, 4u);            /* Q8.24 */
+    s->tan_alpha = est_rsh32(tr, 4u);
+}
