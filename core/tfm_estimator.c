@@ -295,11 +295,18 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     /* ---- slip kinematics (ISO 8855 / SAE J670) ---- */
     int32_t ax = est_abs(vx);
     uint32_t low = (uint32_t)(ax < cfg->v_low_q16);
-    int32_t d_low = est_mulu_q16(est_mulu_q16(ax, ax), est->inv_2vlow_q16) + (cfg->v_low_q16 / 2);
+    /* d_low is selected only below v_low (<= 5 m/s): from ax clamped there
+     * the products cannot saturate (ax^2 < 2^21, 1 / (2 v_low) <= 2, Q16.16),
+     * so they are the plain rounded products of est_mulu_q16 */
+    int32_t axl = est_min(ax, cfg->v_low_q16);
+    int32_t d_low = est_mulu_b16(est_mulu_b16(axl, axl), est->inv_2vlow_q16) + (cfg->v_low_q16 / 2);
     int32_t D = est_sel(low, d_low, ax);                       /* Q16.16, >= v_low / 2 */
     status |= (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
-    /* Vsx = Omega re - Vx in Q12.20 (|.| <= 1300 m/s) */
-    int32_t vsx = est_sat64(est_rsh64((int64_t)omega * re_q28, 24u) - (int64_t)vx * 16);
+    /* Vsx = Omega re - Vx in Q12.20: |Omega re| <= 600 rad/s x 2 m (2^30.2
+     * in Q12.20) and |Vx| <= 200 m/s (2^27.6), so the difference fits int32
+     * without saturation */
+    int64_t vsx64 = est_rsh64((int64_t)omega * re_q28, 24u) - ((int64_t)vx * 16);
+    int32_t vsx = (int32_t)vsx64;
     int32_t inv_d = est_div_u(65536u, (uint32_t)D, 28);       /* 1 / D, Q4.28 (D >= 1/8) */
     /* slips in Q8.24 (the linear range at low friction is |kappa| < mu / cx) */
     int32_t kappa = est_clamp(est_mul(vsx, inv_d, 24u), -EST_ONE_Q24, TFM_EST_KAPPA_MAX_Q16 * 256);
