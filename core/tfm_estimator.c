@@ -174,15 +174,6 @@ static int32_t clamp_in(int32_t x, int32_t lo, int32_t hi, uint32_t bit, uint32_
 /** Largest peak friction taken from the tables, Q16.16 (just under 32). */
 #define EST_MU_PEAK_MAX_Q16 ((32 * EST_ONE_Q16) - 1)
 
-/** (a * b) / 2^16 rounded, for 0 <= a < 2^21 and 0 <= b <= 2^24: the
- *  product is below 2^45, so the result (< 2^29 + 1) needs no saturation. */
-static inline int32_t est_mulu_b16(int32_t a, int32_t b)
-{
-    uint64_t p = ((uint64_t)(uint32_t)a * (uint64_t)(uint32_t)b) + 32768u;
-    uint32_t r = (uint32_t)(p >> 16);
-    return (int32_t)r;
-}
-
 static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw)
 {
     return tfm_est_scalar(t, EST_SLOT(id), raw);
@@ -272,10 +263,11 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t mu_scale = est_min(est_mulu(mu_road, set->inv_mu_lo_q16, 8u), EST_ONE_Q24); /* Q8.24 */
     /* the peaks clamped to [0, 32) (no tire is near: mu <= ~3), so the
      * limits stay below 2^29 (Q8.24) and their product needs no saturation
-     * (a saturating 64-bit select compiles to a data-dependent branch) */
-    int32_t lim_b = est_mulu_b16(est_clamp(mupk_b, 0, EST_MU_PEAK_MAX_Q16), mu_scale); /* Q8.24 */
-    int32_t lim_d = est_mulu_b16(est_clamp(mupk_d, 0, EST_MU_PEAK_MAX_Q16), mu_scale);
-    int32_t lim_l = est_mulu_b16(est_clamp(mupk_l, 0, EST_MU_PEAK_MAX_Q16), mu_scale);
+     * (a saturating 64-bit select compiles to a data-dependent branch):
+     * peak < 2^21, mu_scale <= 2^24, product < 2^45 (est_mulu_b) */
+    int32_t lim_b = est_mulu_b(est_clamp(mupk_b, 0, EST_MU_PEAK_MAX_Q16), mu_scale, 16u); /* Q8.24 */
+    int32_t lim_d = est_mulu_b(est_clamp(mupk_d, 0, EST_MU_PEAK_MAX_Q16), mu_scale, 16u);
+    int32_t lim_l = est_mulu_b(est_clamp(mupk_l, 0, EST_MU_PEAK_MAX_Q16), mu_scale, 16u);
 
     /* outputs that depend on the tables only, written now so their values
      * do not stay live (register pressure) through the model */
@@ -288,8 +280,10 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     o->mu_peak_brake_q16 = est_keep(est_rsh32(lim_b, 8u), keep);
     o->mu_peak_drive_q16 = est_keep(est_rsh32(lim_d, 8u), keep);
     o->mu_peak_lateral_q16 = est_keep(est_rsh32(lim_l, 8u), keep);
-    o->cx_n = est_keep(est_mulu(est_max(cx, 0), fz, 28u), keep);
-    o->cy_n_per_rad = est_keep(est_mulu(est_max(cy, 0), fz, 28u), keep);
+    /* |cx|, |cy| <= 2^30 + 2^17 (a trilinear sum shifted right), fz < 2^27:
+     * the products are below 2^57.1, the results below 2^29.1 */
+    o->cx_n = est_keep(est_mulu_b(est_max(cx, 0), fz, 28u), keep);
+    o->cy_n_per_rad = est_keep(est_mulu_b(est_max(cy, 0), fz, 28u), keep);
     o->rolling_radius_q16 = est_keep(est_rsh32(re_q28, 12u), keep);    /* re_q28 in (0, 2^30] */
 
     /* ---- slip kinematics (ISO 8855 / SAE J670) ---- */
@@ -299,7 +293,7 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
      * the products cannot saturate (ax^2 < 2^21, 1 / (2 v_low) <= 2, Q16.16),
      * so they are the plain rounded products of est_mulu_q16 */
     int32_t axl = est_min(ax, cfg->v_low_q16);
-    int32_t d_low = est_mulu_b16(est_mulu_b16(axl, axl), est->inv_2vlow_q16) + (cfg->v_low_q16 / 2);
+    int32_t d_low = est_mulu_b(est_mulu_b(axl, axl, 16u), est->inv_2vlow_q16, 16u) + (cfg->v_low_q16 / 2);
     int32_t D = est_sel(low, d_low, ax);                       /* Q16.16, >= v_low / 2 */
     status |= (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
     /* Vsx = Omega re - Vx in Q12.20: |Omega re| <= 600 rad/s x 2 m (2^30.2
@@ -334,9 +328,12 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
         int32_t mus = est_clamp(scalar(set, TFM_TABLE_MU_STATIC, raw), 0, 4 * EST_ONE_Q16);
         int32_t as = est_clamp(scalar(set, TFM_TABLE_FRICTION_DECAY, raw), 0, EST_ONE_Q16);
         /* Dugoff: mu = mu0 (1 - As Vs), Vs = D sqrt(kappa^2 + tan^2 alpha) */
-        int32_t vs = est_mulu(D, tfm_est_hypot_q16(kappa, tana), 24u);  /* m/s, Q16.16 */
-        int32_t dec = est_max(EST_ONE_Q16 - est_mulu_q16(as, vs), 0);
-        s.mu = est_mulu_q16(est_mulu(mus, mu_road, 8u), dec);            /* Q8.24 */
+        /* unsaturated products, bounds: D < 2^23.7 (200 m/s), hypot < 2^27.1
+         * (|kappa| <= 4, |tan alpha| <= 7, Q8.24) -> vs < 2^26.8; as <= 1;
+         * mus <= 4, mu_road <= 2 -> < 2^27; dec <= 1 */
+        int32_t vs = est_mulu_b(D, tfm_est_hypot_q16(kappa, tana), 24u);  /* m/s, Q16.16 */
+        int32_t dec = est_max(EST_ONE_Q16 - est_mulu_b(as, vs, 16u), 0);
+        s.mu = est_mulu_b(est_mulu_b(mus, mu_road, 8u), dec, 16u);        /* Q8.24 */
         s.inv3mu = est_div_u(65536u, 3u * (uint32_t)s.mu, 24);          /* Q16.16 */
         if (cfg->model == (uint32_t)TFM_EST_MODEL_GIM) {
             tfm_est_gim(&s, cfg->combine, &f);

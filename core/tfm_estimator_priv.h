@@ -136,6 +136,15 @@ static inline int32_t est_mulu(int32_t a, int32_t b, uint32_t k)
     return (int32_t)p;
 }
 static inline int32_t est_mulu_q16(int32_t a, int32_t b) { return est_mulu(a, b, 16u); }
+/** Non-negative a, b: (a * b) / 2^k rounded half up, NOT saturated: the
+ *  same value as est_mulu for products proven below 2^(31 + k) - 2^(k - 1)
+ *  (the caller states the bound); k in 1..32. */
+static inline int32_t est_mulu_b(int32_t a, int32_t b, uint32_t k)
+{
+    uint64_t p = ((uint64_t)(uint32_t)a * (uint64_t)(uint32_t)b) + (((uint64_t)1 << k) >> 1);
+    uint32_t r = (uint32_t)(p >> k);
+    return (int32_t)r;
+}
 /** round(x / 2^r), ties up, 32-bit, r in 0..31, for |x| <= 2^30 (unsigned bias:
  *  no shift of a negative value). */
 static inline int32_t est_rsh32(int32_t x, uint32_t r)

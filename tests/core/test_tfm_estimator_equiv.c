@@ -269,6 +269,35 @@ static void shift_cal_matches_reference(void **st)
     }
 }
 
+/* est_mulu_b (unsaturated) equals est_mulu wherever the rounded result fits
+ * (product below 2^(31 + k) - 2^(k - 1)), the bound its callers prove */
+static void mulu_b_matches_mulu_below_bound(void **st)
+{
+    (void)st;
+    for (long i = 0; i < N_RANDOM; i++) {
+        uint32_t k = 1u + (rnd() % 32u);
+        uint32_t a = pick() & 0x7FFFFFFFu;
+        uint32_t b = pick() & 0x7FFFFFFFu;
+        uint64_t p = (uint64_t)a * b;
+        if (((p + (((uint64_t)1 << k) >> 1)) >> k) <= (uint64_t)INT32_MAX) {
+            assert_int_equal(est_mulu_b((int32_t)a, (int32_t)b, k),
+                             ref_mulu((int32_t)a, (int32_t)b, k));
+        }
+    }
+    /* products just below the bound */
+    for (uint32_t k = 1u; k <= 32u; k++) {
+        for (long j = 0; j < N_RANDOM / 100; j++) {
+            uint32_t b = 1u + (rnd() % 65536u);
+            uint64_t lim = ((uint64_t)1 << (31u + k)) - (((uint64_t)1 << k) >> 1) - 1u;
+            uint64_t a = (lim / b) - (rnd() % 3u);
+            if (a <= 0x7FFFFFFFu) {
+                assert_int_equal(est_mulu_b((int32_t)a, (int32_t)b, k),
+                                 ref_mulu((int32_t)a, (int32_t)b, k));
+            }
+        }
+    }
+}
+
 static void mul_frac16_matches_mul_q16(void **st)
 {
     (void)st;
@@ -314,6 +343,7 @@ int main(void)
         cmocka_unit_test(mul_matches_reference),
         cmocka_unit_test(mulu_matches_reference),
         cmocka_unit_test(shift_cal_matches_reference),
+        cmocka_unit_test(mulu_b_matches_mulu_below_bound),
         cmocka_unit_test(mul_frac16_matches_mul_q16),
         cmocka_unit_test(weight_split_matches_rsh64),
     };
