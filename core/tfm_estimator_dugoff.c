@@ -30,8 +30,7 @@
  * out in Q8.24. */
 static int32_t dugoff_h(int32_t q, int32_t opk, int32_t r)
 {
-    /* q < 2^31, opk <= 5 (Q16.16, < 2^18.4): below 2^25.4, no saturation */
-    int32_t lambda = est_mulu_b(q, opk, 24u);                       /* Q16.16 */
+    int32_t lambda = est_mulu(q, opk, 24u);                         /* Q16.16 */
     int32_t lc = est_min(lambda, EST_ONE_Q16);
     return est_mulu_q16((2 * EST_ONE_Q16) - lc, est_min(q, r));       /* Q8.24 */
 }
