@@ -64,10 +64,15 @@ int32_t tfm_est_brush_mz(const est_slip_t *s, int32_t trail0_q16, uint32_t combi
         int32_t ks = tfm_est_hypot_q16(s->px, s->py);
         int32_t z = est_mulu(est_mulu(ks, s->r, 24u), s->inv3mu, 20u);
         int32_t w = est_mulu_q16(ln_cubed(z), s->r);                /* Q8.24 */
-        mz = est_mul_q16(trail0_q16, est_mul(s->py, w, 20u));       /* Q8.24 */
+        /* py w cannot saturate: w = 0 unless z < 1, i.e. |py| r <= ks r
+         * < 3 mu (mu < 8: mus <= 4, mu_road <= 2), so |py w| < 24 2^44 and
+         * the Q8.24 result < 2^28.6 (est_mul_sb: no saturating select,
+         * which gcc compiles to a data-dependent branch here) */
+        mz = est_mul_q16(trail0_q16, est_mul_sb(s->py, w, 20u));    /* Q8.24 */
     } else {
         int32_t zy = est_mulu(est_abs(s->py), s->inv3mu, 20u);
-        mz = est_mul_q16(trail0_q16, est_mul(s->py, ln_cubed(zy), 12u)); /* Q8.24 */
+        /* as above: ln^3 = 0 unless |py| < 3 mu < 24, so |py ln^3| < 2^40.6 */
+        mz = est_mul_q16(trail0_q16, est_mul_sb(s->py, ln_cubed(zy), 12u)); /* Q8.24 */
     }
     return mz;
 }

@@ -116,6 +116,17 @@ static inline int32_t est_mul_b(int32_t a, int32_t b, uint32_t k)
     uint32_t r = (k >= 32u) ? hi : ((lo >> (k & 31u)) | ((hi << 1) << (31u - (k & 31u))));
     return (int32_t)r;
 }
+/** est_mul without the saturation (same rounding, half away from zero):
+ *  the same value as est_mul when |a b| < 2^(31 + k) - 2^(k - 1), which the
+ *  caller proves; k in 1..32. */
+static inline int32_t est_mul_sb(int32_t a, int32_t b, uint32_t k)
+{
+    int64_t p = (int64_t)a * (int64_t)b;
+    uint64_t m = 0u - (uint64_t)(p < 0);
+    uint64_t u = ((uint64_t)p ^ m) - m;
+    uint32_t r = (uint32_t)((u + (((uint64_t)1 << k) >> 1)) >> k);
+    return est_signed((int32_t)r, (uint32_t)(p < 0));
+}
 /** Q16.16 x Q16.16 -> Q16.16. */
 static inline int32_t est_mul_q16(int32_t a, int32_t b) { return est_mul(a, b, 16u); }
 /** est_mul_q16(a, sc) for a scale 0 <= sc <= 2^16 (same result): |a| sc
