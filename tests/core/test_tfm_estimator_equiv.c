@@ -3,7 +3,8 @@
  * earlier forms.  This test keeps the earlier forms as references and
  * requires bit-identical results on exhaustive ranges and on deterministic
  * pseudo-random operands (edge values included): est_div_u, est_sqrt_u64,
- * est_mul, est_mul_b, est_mulu, est_mul_frac16, est_shift_cal and the 32-bit pressure split of the cell
+ * est_mul, est_mul_b, est_mulu, est_mul_frac16, est_shift_cal, the unsaturated
+ * est_mulu_b / est_mul_sb (within their bounds) and the 32-bit pressure split of the cell
  * weights (tfm_est_scalars). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -298,6 +299,22 @@ static void mulu_b_matches_mulu_below_bound(void **st)
     }
 }
 
+/* est_mul_sb (unsaturated) equals est_mul wherever the rounded magnitude fits */
+static void mul_sb_matches_mul_below_bound(void **st)
+{
+    (void)st;
+    for (long i = 0; i < N_RANDOM; i++) {
+        uint32_t k = 1u + (rnd() % 32u);
+        int32_t a = (int32_t)pick();
+        int32_t b = (int32_t)pick();
+        int64_t p = (int64_t)a * (int64_t)b;
+        uint64_t m = (p < 0) ? (uint64_t)(-(p + 1)) + 1u : (uint64_t)p;
+        if (((m + (((uint64_t)1 << k) >> 1)) >> k) <= (uint64_t)INT32_MAX) {
+            assert_int_equal(est_mul_sb(a, b, k), ref_mul(a, b, k));
+        }
+    }
+}
+
 static void mul_frac16_matches_mul_q16(void **st)
 {
     (void)st;
@@ -344,6 +361,7 @@ int main(void)
         cmocka_unit_test(mulu_matches_reference),
         cmocka_unit_test(shift_cal_matches_reference),
         cmocka_unit_test(mulu_b_matches_mulu_below_bound),
+        cmocka_unit_test(mul_sb_matches_mul_below_bound),
         cmocka_unit_test(mul_frac16_matches_mul_q16),
         cmocka_unit_test(weight_split_matches_rsh64),
     };
