@@ -309,7 +309,7 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     s.kappa = kappa;
     s.tan_alpha = tana;
     if (cfg->relaxation != 0u) {
-        tfm_est_relax(set, cfg, raw, D, keep, state, &s);
+        tfm_est_relax(set, cfg, raw, D, keep, kappa, tana, state, &s);
         kappa = s.kappa;
         tana = s.tan_alpha;
     }

@@ -350,14 +350,15 @@ typedef struct {
 /**
  * First-order relaxation-length dynamics of slip for one 1 ms step
  * (Pacejka 2012, sec. 7.2: sigma dk'/dt + |Vx| k' = |Vx| k, discretized
- * exactly as k' += min(D dt / sigma, 1) (k - k')): s->kappa and
- * s->tan_alpha (Q8.24) in, the relaxed values out; the state (Q4.28) is
+ * exactly as k' += min(D dt / sigma, 1) (k - k')): kappa and tana (Q8.24)
+ * in, the relaxed values out in s->kappa, s->tan_alpha; the state (Q4.28) is
  * advanced, or restarted from 0 when keep is 0 (invalid input).  D is the
  * slip denominator (m/s, Q16.16), sigma the RELAX_X / RELAX_Y tables
  * clamped to relax_min .. 10 m.  (tfm_estimator_slip.c)
  */
 void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg, const int32_t *raw,
-                   int32_t D, uint32_t keep, tfm_est_wheel_state_t *state, est_slip_t *s);
+                   int32_t D, uint32_t keep, int32_t kappa, int32_t tana,
+                   tfm_est_wheel_state_t *state, est_slip_t *s);
 
 /** tfm_estimator_dugoff.c */
 void tfm_est_dugoff(const est_slip_t *s, uint32_t combine, est_force_t *f);

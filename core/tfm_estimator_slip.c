@@ -66,10 +66,9 @@ int32_t tfm_est_hypot_q16(int32_t a, int32_t b)
 }
 
 void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg, const int32_t *raw,
-                   int32_t D, uint32_t keep, tfm_est_wheel_state_t *state, est_slip_t *s)
+                   int32_t D, uint32_t keep, int32_t kappa, int32_t tana,
+                   tfm_est_wheel_state_t *state, est_slip_t *s)
 {
-    int32_t kappa = s->kappa;
-    int32_t tana = s->tan_alpha;
     int32_t sgx = est_clamp(tfm_est_scalar(set, EST_SLOT(TFM_TABLE_RELAX_X), raw),
                             cfg->relax_min_q16, 10 * EST_ONE_Q16);
     int32_t sgy = est_clamp(tfm_est_scalar(set, EST_SLOT(TFM_TABLE_RELAX_Y), raw),
