@@ -324,15 +324,8 @@ static inline int32_t tfm_est_scalar(const tfm_est_tables_t *set, uint32_t slot,
 int32_t tfm_est_atan_q16(int32_t t_q16);
 /** sin and cos of x (rad Q16.16, |x| <= 0.8) in Q2.30, Taylor series to x^9 / x^10. */
 void tfm_est_sincos_q30(int32_t x_q16, int32_t *sin_q30, int32_t *cos_q30);
-/** sqrt(a^2 + b^2) in the Q format of a and b (saturated); inline (one
- *  est_sqrt_u64, no call on the step path). */
-static inline int32_t tfm_est_hypot_q16(int32_t a, int32_t b)
-{
-    uint64_t ua = est_uabs(a);
-    uint64_t ub = est_uabs(b);
-    uint32_t h = est_sqrt_u64((ua * ua) + (ub * ub));       /* Q(2n) -> Q(n) */
-    return (int32_t)est_umin(h, (uint32_t)INT32_MAX);
-}
+/** sqrt(a^2 + b^2) in the Q format of a and b (saturated). */
+int32_t tfm_est_hypot_q16(int32_t a, int32_t b);
 
 /** Slip quantities of one wheel (normalized by Fz where noted). */
 typedef struct {

@@ -57,6 +57,14 @@ void tfm_est_sincos_q30(int32_t x_q16, int32_t *sin_q30, int32_t *cos_q30)
     *cos_q30 = 1073741824 + est_mul_b(c, x2, 30u);
 }
 
+int32_t tfm_est_hypot_q16(int32_t a, int32_t b)
+{
+    uint64_t ua = est_uabs(a);
+    uint64_t ub = est_uabs(b);
+    uint32_t h = est_sqrt_u64((ua * ua) + (ub * ub));       /* Q(2n) -> Q(n) */
+    return (int32_t)est_umin(h, (uint32_t)INT32_MAX);
+}
+
 void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg, const int32_t *raw,
                    int32_t D, uint32_t keep, int32_t kappa, int32_t tana,
                    tfm_est_wheel_state_t *state, est_slip_t *s)
