@@ -36,7 +36,7 @@
  * vectors (min == max) and with no data-dependent branch in the step of
  * the default configuration (only configuration / calibration branches; the
  * relaxation option keeps one in a saturation), ~23x fewer than the double
- * reference on an FPU-less M4; stack of the step ~392 B measured (460 B
+ * reference on an FPU-less M4; stack of the step ~400 B measured (468 B
  * worst over the models), state (tfm_est_t) 504 B on the M4.  Per wheel
  * roughly: scalar tables ~277 (12 trilinear sums at one shared cell, two
  * pressure neighbours per SMLAD on the M4), 3 axis prelookups 210, 9
