@@ -17,7 +17,9 @@
  * Including the data id means a frame copied to a wrong identifier fails the
  * check even if its payload is intact (masquerading).
  *
- * Constant time: fixed-iteration bitwise CRC, no table, no data branches.
+ * Constant time: table-driven CRC (one load from a 256-byte const table per
+ * byte, fixed iteration count, no data branches; the table index is data, the
+ * instruction count is not).
  */
 #ifndef TFM_CAN_E2E_H
 #define TFM_CAN_E2E_H

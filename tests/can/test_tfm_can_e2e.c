@@ -67,6 +67,46 @@ static void matches_reference(void **state)
     }
 }
 
+/* The byte table (every entry, reached from every register value): one
+ * update step equals eight bitwise steps of the definition (no init, no
+ * final XOR: reference register fed one byte). */
+static uint8_t update_reference(uint8_t reg, uint8_t byte)
+{
+    unsigned r = reg;
+    for (int b = 7; b >= 0; b--) {
+        const unsigned top = ((r >> 7) ^ ((unsigned)byte >> b)) & 1u;
+        r = (r << 1) & 0xFFu;
+        if (top != 0u) {
+            r ^= 0x1Du;
+        }
+    }
+    return (uint8_t)r;
+}
+
+static void table_matches_bitwise_update(void **state)
+{
+    (void)state;
+    for (unsigned reg = 0u; reg < 256u; reg++) {
+        for (unsigned b = 0u; b < 256u; b++) {
+            const uint8_t byte = (uint8_t)b;
+            assert_int_equal(tfm_can_crc8_update((uint8_t)reg, &byte, 1u), update_reference((uint8_t)reg, byte));
+        }
+    }
+    /* the unrolled frame CRC equals the generic update over the 9 bytes */
+    uint32_t s = 7u;
+    for (int rep = 0; rep < 4000; rep++) {
+        uint8_t f[8];
+        for (size_t i = 0; i < 8u; i++) {
+            s = s * 1103515245u + 12345u;
+            f[i] = (uint8_t)(s >> 16);
+        }
+        s = s * 1103515245u + 12345u;
+        const uint16_t id = (uint16_t)(s >> 8);
+        const uint8_t seq[9] = { (uint8_t)(id & 0xFFu), (uint8_t)(id >> 8), f[1], f[2], f[3], f[4], f[5], f[6], f[7] };
+        assert_int_equal(tfm_can_e2e_crc(id, f), crc8_reference(seq, 9));
+    }
+}
+
 static void frame_crc_covers_data_id_and_bytes_1_to_7(void **state)
 {
     (void)state;
@@ -142,6 +182,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(check_value),
         cmocka_unit_test(matches_reference),
+        cmocka_unit_test(table_matches_bitwise_update),
         cmocka_unit_test(frame_crc_covers_data_id_and_bytes_1_to_7),
         cmocka_unit_test(crc_of_data_id_without_frame),
         cmocka_unit_test(protect_writes_counter_then_crc),
