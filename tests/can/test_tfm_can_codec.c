@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "tfm_can_codec.h"
+#include "tfm_fixp.h"
 #include "tfm_can_msgs.h"
 
 /* Motorola, 16-bit signed signals each spanning two bytes (MSB first),
@@ -340,6 +341,40 @@ static void roundtrip_every_signal(void **state)
     }
 }
 
+/* encode's rounding division (one 32-bit UDIV) equals tfm_div_q(d, f, 0) for
+ * every factor >= 2 and every int32 (phys - offset), including the extremes and
+ * exact ties; out-of-contract factors (<= 0) still go through tfm_div_q. */
+static void encode_division_matches_div_q(void **state)
+{
+    (void)state;
+    tfm_can_signal_t s;
+    memset(&s, 0, sizeof s);
+    s.bit_len = 32u;
+    s.is_signed = 1u;
+    s.min_phys = INT32_MIN;
+    s.max_phys = INT32_MAX;
+    s.raw_min = INT32_MIN;
+    s.raw_max = INT32_MAX;
+    const int32_t factors[] = { 2, 3, 5, 7, 10, 16, 25, 100, 1000, 4096, 65535, 1000000, 999999937,
+                                INT32_MAX - 1, INT32_MAX, 0, -1, -10 };
+    uint32_t seed = 99u;
+    for (size_t k = 0; k < sizeof factors / sizeof factors[0]; k++) {
+        s.factor_num = factors[k];
+        const int32_t f = factors[k];
+        const int32_t fixed[] = { 0, 1, -1, INT32_MAX, INT32_MIN, INT32_MIN + 1, f, -f, f / 2, -(f / 2),
+                                  (f / 2) + 1, -((f / 2) + 1), f - 1, -(f - 1) };
+        for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+            assert_true(tfm_can_signal_encode(&s, fixed[i]) == tfm_div_q(fixed[i], f, 0u));
+        }
+        for (uint32_t rep = 0; rep < 20000u; rep++) {
+            const int32_t d = (int32_t)lcg(&seed);
+            const int32_t small = (int32_t)(lcg(&seed) % 20001u) - 10000;
+            assert_true(tfm_can_signal_encode(&s, d) == tfm_div_q(d, f, 0u));
+            assert_true(tfm_can_signal_encode(&s, small) == tfm_div_q(small, f, 0u));
+        }
+    }
+}
+
 static void range_errors_are_counted(void **state)
 {
     (void)state;
@@ -378,6 +413,7 @@ int main(void)
         cmocka_unit_test(null_arguments_and_bits_past_the_frame),
         cmocka_unit_test(encode_rounds_and_saturates),
         cmocka_unit_test(roundtrip_every_signal),
+        cmocka_unit_test(encode_division_matches_div_q),
         cmocka_unit_test(range_errors_are_counted),
         cmocka_unit_test(choices),
     };
