@@ -91,10 +91,104 @@ static int parse_data(const char **pp, uint8_t *dst, unsigned max, unsigned *len
     return 0;
 }
 
+/* Hex digit values by character, -1 for anything else (the fast path). */
+static const signed char HEXV[256] = {
+    ['0'] = 1, ['1'] = 2, ['2'] = 3, ['3'] = 4, ['4'] = 5, ['5'] = 6, ['6'] = 7, ['7'] = 8, ['8'] = 9, ['9'] = 10,
+    ['A'] = 11, ['B'] = 12, ['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
+    ['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
+};
+/* value of hex digit c, or -1 (the table holds value + 1 so that 0 = not hex) */
+#define HEX_OF(c) ((int)HEXV[(unsigned char)(c)] - 1)
+
+/*
+ * Fast path for the exact shape that `candump -l` and tfm_hal_candump_write
+ * produce: "(S.F) IFACE III#DD...", S 1..19 digits, F 6 or 9 digits, single
+ * spaces, IFACE 1..15 characters, a 3-digit standard id <= 7FF, 0..8 data bytes
+ * as hex pairs without separators, then the end of the line ("\n" or nothing).
+ * 1 with *rec filled exactly as the general parser fills it; 0 when the line
+ * has any other shape (or is malformed): the general parser then decides,
+ * with its error messages. The caller has checked line and rec.
+ */
+static int parse_line_fast(const char *line, tfm_hal_candump_rec_t *rec)
+{
+    const char *p = line;
+    if (*p != '(') {
+        return 0;
+    }
+    p++;
+    uint64_t sec = 0u;
+    const char *const s0 = p;
+    while (*p >= '0' && *p <= '9') {
+        sec = sec * 10u + (uint64_t)(*p - '0');
+        p++;
+    }
+    const size_t sd = (size_t)(p - s0);
+    if (sd == 0u || sd > 19u || *p != '.') {
+        return 0; /* 19 digits cannot overflow 64 bits */
+    }
+    p++;
+    uint32_t frac = 0u;
+    const char *const f0 = p;
+    while (*p >= '0' && *p <= '9' && p - f0 < 10) {
+        frac = frac * 10u + (uint32_t)(*p - '0');
+        p++;
+    }
+    const size_t fd = (size_t)(p - f0);
+    if ((fd != 6u && fd != 9u) || p[0] != ')' || p[1] != ' ') {
+        return 0;
+    }
+    p += 2;
+    const char *const i0 = p;
+    while (*p != ' ' && *p != '\t' && !is_end(*p) && p - i0 <= (ptrdiff_t)TFM_HAL_CANDUMP_IFACE_MAX) {
+        p++;
+    }
+    const size_t il = (size_t)(p - i0);
+    if (il == 0u || il > TFM_HAL_CANDUMP_IFACE_MAX || *p != ' ') {
+        return 0;
+    }
+    p++;
+    const int h0 = HEX_OF(p[0]);
+    const int h1 = HEX_OF(p[1]);
+    const int h2 = HEX_OF(p[2]);
+    if ((h0 | h1 | h2) < 0 || p[3] != '#' || h0 > 7) {
+        return 0;
+    }
+    p += 4;
+    uint8_t data[8];
+    unsigned len = 0u;
+    for (;;) {
+        const int hi = HEX_OF(p[0]);
+        if (hi < 0) {
+            break;
+        }
+        const int lo = HEX_OF(p[1]);
+        if (lo < 0 || len >= 8u) {
+            return 0;
+        }
+        data[len++] = (uint8_t)((hi << 4) | lo);
+        p += 2;
+    }
+    if (!(p[0] == '\0' || (p[0] == '\n' && p[1] == '\0'))) {
+        return 0;
+    }
+    memset(rec, 0, sizeof *rec);
+    rec->sec = sec;
+    rec->nsec = (fd == 6u) ? frac * 1000u : frac;
+    rec->frac_digits = (uint8_t)fd;
+    memcpy(rec->iface, i0, il);
+    rec->frame.id = ((uint32_t)h0 << 8) | ((uint32_t)h1 << 4) | (uint32_t)h2;
+    rec->frame.len = (uint8_t)len;
+    memcpy(rec->frame.data, data, len);
+    return 1;
+}
+
 int tfm_hal_candump_parse_line(const char *line, tfm_hal_candump_rec_t *rec, char *why, size_t whylen)
 {
     if (line == NULL || rec == NULL) {
         return why_fail(why, whylen, "no line");
+    }
+    if (parse_line_fast(line, rec) == 1) {
+        return 1;
     }
     memset(rec, 0, sizeof *rec);
     const char *p = skip_blanks(line);

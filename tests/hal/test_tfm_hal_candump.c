@@ -208,6 +208,98 @@ static char *write_tmp(const char *text)
     return path;
 }
 
+/* The parser's fast path (the canonical "(S.F) IFACE III#DD" shape) against
+ * its general path: a leading blank always takes the general path (which
+ * skips it), so parse(L) and parse(" " L) must agree in result, record and
+ * error text for every line L: canonical lines and random mutations of them
+ * (changed, deleted, inserted characters). */
+static void same_record(const tfm_hal_candump_rec_t *a, const tfm_hal_candump_rec_t *b)
+{
+    assert_true(a->sec == b->sec);
+    assert_int_equal(a->nsec, b->nsec);
+    assert_int_equal(a->frac_digits, b->frac_digits);
+    assert_memory_equal(a->iface, b->iface, sizeof a->iface);
+    assert_int_equal(a->frame.id, b->frame.id);
+    assert_int_equal(a->frame.len, b->frame.len);
+    assert_int_equal(a->frame.flags, b->frame.flags);
+    assert_memory_equal(a->frame.data, b->frame.data, sizeof a->frame.data);
+}
+
+static void fast_path_equals_general(void **state)
+{
+    (void)state;
+    static const char *const base[] = {
+        "(1436509052.249713) vcan0 0C0#00752043385802FA\n",
+        "(0000000000.001000) can0 0A0#E2F08D208D200000\n",
+        "(0000000000.001000) can0 0A0#E2F08D208D200000",
+        "(12.123456789) x 7FF#\n",
+        "(1.000001) abcdefghijklmno 000#0102030405060708\n",
+        "(1.000001) abcdefghijklmnop 000#01\n",
+        "(99999999999999999999.000001) c 123#ab\n",
+        "(18446744073709551615.000001) c 123#ab\n",
+        "(1234567890123456789.000001) c 123#ab\n",
+        "(5.123456) c 800#00\n",
+        "(5.123456) c 12#00\n",
+        "(5.123456) c 1234#00\n",
+        "(5.123456) c 12345678#00\n",
+        "(5.123456) c 123#R\n",
+        "(5.123456) c 123##1AABB\n",
+        "(5.123456) c 123#0102030405060708_A\n",
+        "(5.123456) c 123#01.02.03\n",
+        "(5.123456) c 123#010203 T\n",
+        "(5.123456) c 123#010203\r\n",
+        "(5.1234567) c 123#01\n",
+        "(5.12345678901) c 123#01\n",
+        "(5.123456)  c  123#01\n",
+        "(5.123456)\tc\t123#01\n",
+        "(5.123456) c 123#0102030405060708AA\n",
+        "(5.123456) c 123#0\n",
+        "(5.123456) c 123#01\nxyz",
+        "",
+        "# comment\n",
+    };
+    static const char pool[] = "0123456789abcdefABCDEF#.()_ RrT\t\r\nxZ";
+    uint32_t seed = 4242u;
+    char line[160];
+    char padded[162];
+    for (size_t b = 0; b < sizeof base / sizeof base[0]; b++) {
+        for (int rep = 0; rep < 3000; rep++) {
+            snprintf(line, sizeof line, "%s", base[b]);
+            size_t n = strlen(line);
+            const int edits = (rep == 0) ? 0 : 1 + rep % 3;
+            for (int e = 0; e < edits && n > 0u; e++) {
+                seed = seed * 1103515245u + 12345u;
+                const size_t at = (seed >> 8) % n;
+                const char c = pool[(seed >> 20) % (sizeof pool - 1u)];
+                const unsigned op = (seed >> 4) % 3u;
+                if (op == 0u) {
+                    line[at] = c;
+                } else if (op == 1u) {
+                    memmove(&line[at], &line[at + 1u], n - at);
+                    n--;
+                } else if (n + 1u < sizeof line) {
+                    memmove(&line[at + 1u], &line[at], n - at + 1u);
+                    line[at] = c;
+                    n++;
+                }
+            }
+            snprintf(padded, sizeof padded, " %s", line);
+            tfm_hal_candump_rec_t r1, r2;
+            char why1[200] = "", why2[200] = "";
+            const int rc1 = tfm_hal_candump_parse_line(line, &r1, why1, sizeof why1);
+            const int rc2 = tfm_hal_candump_parse_line(padded, &r2, why2, sizeof why2);
+            if (rc1 != rc2) {
+                fail_msg("'%s': %d (%s) but padded %d (%s)", line, rc1, why1, rc2, why2);
+            }
+            if (rc1 == 1) {
+                same_record(&r1, &r2);
+            } else if (rc1 < 0) {
+                assert_string_equal(why1, why2);
+            }
+        }
+    }
+}
+
 static void reader_names_file_and_line(void **state)
 {
     (void)state;
@@ -279,6 +371,7 @@ int main(void)
         cmocka_unit_test(exact_writing_round_trip),
         cmocka_unit_test(format_refuses_bad_records),
         cmocka_unit_test(malformed_lines),
+        cmocka_unit_test(fast_path_equals_general),
         cmocka_unit_test(reader_names_file_and_line),
         cmocka_unit_test(writer_then_reader),
     };
