@@ -76,8 +76,41 @@ typedef struct {
     unsigned long line;
     unsigned reports[8];
     int realtime;               /* frames are sent as logged, not filtered */
+    const tfm_can_message_t *by_id[TFM_CAN_SFF_MASK + 1u]; /* tfm_can_message_by_id of every 11-bit id */
     char buf[1u << 20];         /* stdio buffer of the log */
 } log_in_t;
+
+/* in->by_id[id] = tfm_can_message_by_id(id) for every 11-bit id (once per run:
+ * the classification of each frame is then one load instead of a scan of the
+ * message table). */
+static void index_ids(log_in_t *in)
+{
+    for (uint32_t id = 0u; id <= TFM_CAN_SFF_MASK; id++) {
+        in->by_id[id] = tfm_can_message_by_id(id);
+    }
+}
+
+/* hs_replay_classify with the id index (same result for every frame). */
+static hs_replay_frame_kind_t classify_indexed(const log_in_t *in, const tfm_can_frame_t *f)
+{
+    if ((f->flags & TFM_CAN_FLAG_ERR) != 0u) {
+        return HS_REPLAY_FRAME_ERROR;
+    }
+    if ((f->flags & TFM_CAN_FLAG_EXT) != 0u) {
+        return HS_REPLAY_FRAME_UNKNOWN_ID;
+    }
+    const tfm_can_message_t *m = (f->id <= TFM_CAN_SFF_MASK) ? in->by_id[f->id] : tfm_can_message_by_id(f->id);
+    if (m == NULL) {
+        return HS_REPLAY_FRAME_UNKNOWN_ID;
+    }
+    if (!m->is_input) {
+        return HS_REPLAY_FRAME_NOT_INPUT;
+    }
+    if ((f->flags & (TFM_CAN_FLAG_RTR | TFM_CAN_FLAG_FD)) != 0u || f->len != m->length) {
+        return HS_REPLAY_FRAME_WRONG_LENGTH;
+    }
+    return HS_REPLAY_FRAME_INPUT;
+}
 
 enum { REP_BAD, REP_BACK, REP_GAP, REP_UNKNOWN, REP_LENGTH, REP_ERRFRAME };
 
@@ -172,7 +205,7 @@ static uint64_t pending_cycle(const log_in_t *in)
 static int classify_and_count(log_in_t *in)
 {
     const tfm_can_frame_t *f = &in->rec.frame;
-    const hs_replay_frame_kind_t k = hs_replay_classify(f);
+    const hs_replay_frame_kind_t k = classify_indexed(in, f);
     switch (k) {
     case HS_REPLAY_FRAME_ERROR:
         in->st->error_frames++;
@@ -245,12 +278,59 @@ static void put_dec(char *p, uint64_t v, int n)
     }
 }
 
+/* "(SSSSSSSSSS.UUUUUU) IFACE " at p (sec <= 9999999999, nsec < 10^9, iface
+ * il characters without blanks): its length, 20 + il. */
+static size_t put_prefix(char *p, uint64_t sec, uint32_t nsec, const char *iface, size_t il)
+{
+    p[0] = '(';
+    put_dec(&p[1], sec, 10);
+    p[11] = '.';
+    put_dec(&p[12], nsec / 1000u, 6);
+    p[18] = ')';
+    p[19] = ' ';
+    memcpy(&p[20], iface, il);
+    p[20u + il] = ' ';
+    return 21u + il;
+}
+
+/* "III#DD..\n" of a classic 11-bit data frame (flags 0, len <= 8) at p: its length. */
+static size_t put_frame(char *p, const tfm_can_frame_t *f)
+{
+    char *q = p;
+    *q++ = HEX[(f->id >> 8) & 0xFu];
+    *q++ = HEX[(f->id >> 4) & 0xFu];
+    *q++ = HEX[f->id & 0xFu];
+    *q++ = '#';
+    for (unsigned i = 0u; i < f->len; i++) {
+        *q++ = HEX[f->data[i] >> 4];
+        *q++ = HEX[f->data[i] & 0x0Fu];
+    }
+    *q++ = '\n';
+    return (size_t)(q - p);
+}
+
+static int fast_frame(const tfm_can_frame_t *f)
+{
+    return f->flags == 0u && f->id <= TFM_CAN_SFF_MASK && f->len <= 8u;
+}
+
+/* The interface name the output records get (out_rec: at most 15 characters):
+ * its length if the fast formatter may write it (1..15 characters, no blanks),
+ * else 0. */
+static size_t fast_iface(const hs_replay_config_t *cfg, char iface[TFM_HAL_CANDUMP_IFACE_MAX + 1u])
+{
+    memcpy(iface, cfg->out_iface, TFM_HAL_CANDUMP_IFACE_MAX + 1u);
+    iface[TFM_HAL_CANDUMP_IFACE_MAX] = '\0';
+    const size_t il = strlen(iface);
+    return (il == 0u || strpbrk(iface, " \t\r\n") != NULL) ? 0u : il;
+}
+
 int hs_replay_format_line(const tfm_hal_candump_rec_t *rec, char *buf, size_t buflen)
 {
     const tfm_can_frame_t *f = &rec->frame;
     const size_t il = strnlen(rec->iface, sizeof rec->iface);
     /* fast path: classic 11-bit data frame, 6 fraction digits, 10-digit seconds */
-    if (f->flags != 0u || f->id > TFM_CAN_SFF_MASK || f->len > 8u || rec->frac_digits != 6u ||
+    if (!fast_frame(f) || rec->frac_digits != 6u ||
         rec->sec > 9999999999ull || rec->nsec > 999999999u || il == 0u || il > TFM_HAL_CANDUMP_IFACE_MAX ||
         strpbrk(rec->iface, " \t\r\n") != NULL || buflen < 40u + il) {
         const int n = tfm_hal_candump_format(rec, buf, (buflen > 0u) ? buflen - 1u : 0u);
@@ -261,29 +341,10 @@ int hs_replay_format_line(const tfm_hal_candump_rec_t *rec, char *buf, size_t bu
         buf[n + 1] = '\0';
         return n + 1;
     }
-    char *p = buf;
-    *p++ = '(';
-    put_dec(p, rec->sec, 10);
-    p += 10;
-    *p++ = '.';
-    put_dec(p, rec->nsec / 1000u, 6);
-    p += 6;
-    *p++ = ')';
-    *p++ = ' ';
-    memcpy(p, rec->iface, il);
-    p += il;
-    *p++ = ' ';
-    *p++ = HEX[(f->id >> 8) & 0xFu];
-    *p++ = HEX[(f->id >> 4) & 0xFu];
-    *p++ = HEX[f->id & 0xFu];
-    *p++ = '#';
-    for (unsigned i = 0u; i < f->len; i++) {
-        *p++ = HEX[f->data[i] >> 4];
-        *p++ = HEX[f->data[i] & 0x0Fu];
-    }
-    *p++ = '\n';
-    *p = '\0';
-    return (int)(p - buf);
+    size_t n = put_prefix(buf, rec->sec, rec->nsec, rec->iface, il);
+    n += put_frame(&buf[n], f);
+    buf[n] = '\0';
+    return (int)n;
 }
 
 int hs_replay_run(const hs_replay_config_t *cfg, const char *path, FILE *out, hs_replay_expect_t *expect,
@@ -317,6 +378,7 @@ int hs_replay_run(const hs_replay_config_t *cfg, const char *path, FILE *out, hs
     }
     in->cfg = cfg;
     in->st = st;
+    index_ids(in);
     if (tfm_hal_candump_open(&in->r, path) != 0) {
         set_err(err, errlen, "%s", in->r.err);
         free(in);
@@ -333,6 +395,10 @@ int hs_replay_run(const hs_replay_config_t *cfg, const char *path, FILE *out, hs
     uint64_t last_cycle = 0u;
     tfm_hal_candump_rec_t rec;
     memset(&rec, 0, sizeof rec);
+    char iface[TFM_HAL_CANDUMP_IFACE_MAX + 1u];
+    const size_t iface_len = fast_iface(cfg, iface);
+    char prefix[TFM_HAL_CANDUMP_LINE_MAX];
+    char obuf[TFM_APP_TX_MAX * (TFM_HAL_CANDUMP_LINE_MAX + 1u) + 1u]; /* one cycle's lines */
     while (have >= 0) {
         if (cfg->max_cycles != 0u && cycle >= cfg->max_cycles) {
             break;
@@ -355,16 +421,34 @@ int hs_replay_run(const hs_replay_config_t *cfg, const char *path, FILE *out, hs
         tfm_can_frame_t tx[TFM_APP_TX_MAX];
         const uint32_t n = tfm_app_cycle(app, tx);
         const uint64_t t_out = st->origin_ns + cycle * HS_REPLAY_CYCLE_NS;
+        /* The cycle's lines go to out in one write; every frame shares the
+         * cycle's stamp, so "(sec.usec) iface " is formatted once per cycle
+         * (the same text hs_replay_format_line writes, which the frames the
+         * fast formatter cannot take still go through). */
+        size_t olen = 0u;
+        size_t plen = 0u;
+        if (out != NULL && n > 0u && iface_len > 0u && t_out / NS_PER_S <= 9999999999ull) {
+            plen = put_prefix(prefix, t_out / NS_PER_S, (uint32_t)(t_out % NS_PER_S), iface, iface_len);
+        }
         for (uint32_t k = 0u; k < n; k++) {
-            out_rec(cfg, t_out, &tx[k], &rec);
             st->frames_out++;
+            const int need_rec = (expect != NULL) || (out != NULL && (plen == 0u || !fast_frame(&tx[k])));
+            if (need_rec) {
+                out_rec(cfg, t_out, &tx[k], &rec);
+            }
             if (out != NULL) {
-                char line[TFM_HAL_CANDUMP_LINE_MAX + 1u];
-                const int len = hs_replay_format_line(&rec, line, sizeof line);
-                if (len < 0 || fwrite(line, 1u, (size_t)len, out) != (size_t)len) {
-                    set_err(err, errlen, "output write failed: %s", (len < 0) ? "frame not writable" : strerror(errno));
-                    have = -1;
-                    break;
+                if (plen > 0u && fast_frame(&tx[k])) {
+                    memcpy(&obuf[olen], prefix, plen);
+                    olen += plen;
+                    olen += put_frame(&obuf[olen], &tx[k]);
+                } else {
+                    const int len = hs_replay_format_line(&rec, &obuf[olen], sizeof obuf - olen);
+                    if (len < 0) {
+                        set_err(err, errlen, "output write failed: %s", "frame not writable");
+                        have = -1;
+                        break;
+                    }
+                    olen += (size_t)len;
                 }
             }
             if (expect != NULL && hs_replay_expect_frame(expect, &rec, st->frames_out) < 0) {
@@ -372,6 +456,10 @@ int hs_replay_run(const hs_replay_config_t *cfg, const char *path, FILE *out, hs
                 have = -1;
                 break;
             }
+        }
+        if (olen > 0u && fwrite(obuf, 1u, olen, out) != olen) {
+            set_err(err, errlen, "output write failed: %s", strerror(errno));
+            have = -1;
         }
         cycle++;
     }
@@ -549,6 +637,7 @@ int hs_replay_play_realtime(const hs_replay_config_t *cfg, const char *path, con
     }
     in->cfg = cfg;
     in->st = st;
+    index_ids(in);
     in->realtime = 1;
     st->realtime = 1;
     if (tfm_hal_candump_open(&in->r, path) != 0) {
@@ -565,7 +654,7 @@ int hs_replay_play_realtime(const hs_replay_config_t *cfg, const char *path, con
     int have;
     while ((have = fetch(in, err, errlen)) == 1) {
         const tfm_can_frame_t *f = &in->rec.frame;
-        const hs_replay_frame_kind_t kind = hs_replay_classify(f);
+        const hs_replay_frame_kind_t kind = classify_indexed(in, f);
         (void)classify_and_count(in);
         if (kind == HS_REPLAY_FRAME_ERROR) {
             continue; /* cannot be sent */
