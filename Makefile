@@ -98,7 +98,7 @@ host_libs = $(foreach d,$(HOST_LIB_ORDER),$(call lib,$(1),$(d)))
 define PROGRAM_RULE
 $(BUILD)/host/bin/$(patsubst %_main.c,%,$(notdir $(1))): $(BUILD)/host/$(1:.c=.o) $(call host_libs,host)
 	@mkdir -p $$(@D)
-	$(HOST_CC) -o $$@ $$< $(call host_libs,host) $(HOST_LDLIBS)
+	$(HOST_CC) $$(HOST_PROG_LDFLAGS) -o $$@ $$< $(call host_libs,host) $(HOST_LDLIBS)
 endef
 $(foreach m,$(main_srcs),$(eval $(call PROGRAM_RULE,$(m))))
 
@@ -287,6 +287,15 @@ test-lut-cli: deps-py $(BUILD)/host/bin/lut_gen
 # build/bench/core.json when bench-core has run -> build/bench/bench.json + table.
 # First tests/bench/bench_app.sh: instructions per ECU cycle (tfm_app_receive +
 # tfm_app_cycle) on Cortex-M4 soft / hard float -> build/bench/app.json (included).
+# Replay speed (issue 6, host only; the Cortex-M4 build is unchanged): the host
+# objects of the ECU path (core can hal firmware host_sim) also carry GCC's LTO
+# code (-ffat-lto-objects: every other host program and test links their normal
+# code exactly as before), and tirefm_replay / tirefm_bench are linked with
+# -flto, which inlines the estimator's calls into core/tfm_fixp.c and
+# core/tfm_interp.c across files (about 8 % of the replay time; same outputs).
+HOST_LTO_DIRS := core can hal firmware host_sim
+$(foreach d,$(HOST_LTO_DIRS),$(BUILD)/host/$(d)/%.o): HOST_CFLAGS += -flto=auto -ffat-lto-objects
+$(BUILD)/host/bin/tirefm_replay $(BUILD)/host/bin/tirefm_bench: HOST_PROG_LDFLAGS := -O2 -flto=auto
 BENCH_APP := $(BUILD)/host/tests/bench/bench_app \
     $(BUILD)/m4-soft/tests/bench/bench_app.elf $(BUILD)/m4-hard/tests/bench/bench_app.elf
 .PHONY: bench-host
