@@ -217,9 +217,13 @@ static int32_t div_round_s32(int32_t num, int32_t den)
     const uint32_t ad = (uint32_t)den;                   /* >= 2 */
     const uint32_t q = an / ad;
     const uint32_t r = an - (q * ad);
-    const uint32_t rnd = (r >= (ad - r)) ? 1u : 0u;      /* 2r >= den: half away from zero */
-    const int32_t mag = (int32_t)(q + rnd);              /* <= 2^30 + 1 */
-    return mag * (1 - (2 * (int32_t)sn));
+    const uint32_t one = 1u;
+    const uint32_t zero = 0u;
+    const uint32_t rnd = (r >= (ad - r)) ? one : zero;   /* 2r >= den: half away from zero */
+    const uint32_t umag = q + rnd;                       /* <= 2^30 + 1 */
+    const int32_t mag = (int32_t)umag;
+    const int32_t sign = 1 - (2 * (int32_t)sn);          /* +1 or -1 */
+    return mag * sign;
 }
 
 int64_t tfm_can_signal_encode(const tfm_can_signal_t *sig, int64_t phys)
