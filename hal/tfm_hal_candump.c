@@ -147,10 +147,17 @@ static int parse_line_fast(const char *line, tfm_hal_candump_rec_t *rec)
         return 0;
     }
     p++;
+    /* one character at a time: nothing is read past the terminating NUL */
     const int h0 = HEX_OF(p[0]);
+    if (h0 < 0 || h0 > 7) {
+        return 0;
+    }
     const int h1 = HEX_OF(p[1]);
+    if (h1 < 0) {
+        return 0;
+    }
     const int h2 = HEX_OF(p[2]);
-    if ((h0 | h1 | h2) < 0 || p[3] != '#' || h0 > 7) {
+    if (h2 < 0 || p[3] != '#') {
         return 0;
     }
     p += 4;

@@ -257,6 +257,12 @@ static void fast_path_equals_general(void **state)
         "(5.123456) c 123#01\nxyz",
         "",
         "# comment\n",
+        "(5.123456) c 1",
+        "(5.123456) c 12",
+        "(5.123456) c 123",
+        "(5.123456) c 123#0",
+        "(5.123456) c ",
+        "(5.123456)",
     };
     static const char pool[] = "0123456789abcdefABCDEF#.()_ RrT\t\r\nxZ";
     uint32_t seed = 4242u;
@@ -284,10 +290,19 @@ static void fast_path_equals_general(void **state)
                 }
             }
             snprintf(padded, sizeof padded, " %s", line);
+            /* exact-size heap copies: ASan (host-san) sees any read past the NUL */
+            char *l1 = malloc(strlen(line) + 1u);
+            char *l2 = malloc(strlen(padded) + 1u);
+            assert_non_null(l1);
+            assert_non_null(l2);
+            memcpy(l1, line, strlen(line) + 1u);
+            memcpy(l2, padded, strlen(padded) + 1u);
             tfm_hal_candump_rec_t r1, r2;
             char why1[200] = "", why2[200] = "";
-            const int rc1 = tfm_hal_candump_parse_line(line, &r1, why1, sizeof why1);
-            const int rc2 = tfm_hal_candump_parse_line(padded, &r2, why2, sizeof why2);
+            const int rc1 = tfm_hal_candump_parse_line(l1, &r1, why1, sizeof why1);
+            const int rc2 = tfm_hal_candump_parse_line(l2, &r2, why2, sizeof why2);
+            free(l1);
+            free(l2);
             if (rc1 != rc2) {
                 fail_msg("'%s': %d (%s) but padded %d (%s)", line, rc1, why1, rc2, why2);
             }
