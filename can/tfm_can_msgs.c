@@ -1133,6 +1133,244 @@ int tfm_can_road_tire_pressure_rr_is_in_range(uint16_t raw)
     return tfm_can_signal_in_range(&tfm_can_road_tire_signals[8], (int64_t)raw);
 }
 
+static const tfm_can_choice_t tfm_can_road_mu_wheels_qual_mu_fl_choices[4] = {
+    { 0, "Invalid" },
+    { 1, "Init" },
+    { 2, "Degraded" },
+    { 3, "Valid" },
+};
+static const tfm_can_choice_t tfm_can_road_mu_wheels_qual_mu_fr_choices[4] = {
+    { 0, "Invalid" },
+    { 1, "Init" },
+    { 2, "Degraded" },
+    { 3, "Valid" },
+};
+static const tfm_can_choice_t tfm_can_road_mu_wheels_qual_mu_rl_choices[4] = {
+    { 0, "Invalid" },
+    { 1, "Init" },
+    { 2, "Degraded" },
+    { 3, "Valid" },
+};
+static const tfm_can_choice_t tfm_can_road_mu_wheels_qual_mu_rr_choices[4] = {
+    { 0, "Invalid" },
+    { 1, "Init" },
+    { 2, "Degraded" },
+    { 3, "Valid" },
+};
+const tfm_can_signal_t tfm_can_road_mu_wheels_signals[10u] = {
+    { "Crc8", 0u, 8u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_CRC, 3u, 0u, 0u, 1000, 0, INT64_C(0), INT64_C(255000), INT64_C(0), INT64_C(255), "", NULL },
+    { "AliveCounter", 8u, 4u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_COUNTER, 3u, 0u, 0u, 1000, 0, INT64_C(0), INT64_C(15000), INT64_C(0), INT64_C(15), "", NULL },
+    { "QualMuFL", 12u, 2u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 4u, 0u, 1000, 0, INT64_C(0), INT64_C(3000), INT64_C(0), INT64_C(3), "", tfm_can_road_mu_wheels_qual_mu_fl_choices },
+    { "QualMuFR", 14u, 2u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 4u, 0u, 1000, 0, INT64_C(0), INT64_C(3000), INT64_C(0), INT64_C(3), "", tfm_can_road_mu_wheels_qual_mu_fr_choices },
+    { "MuFL", 16u, 10u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 0u, 0u, 2, 0, INT64_C(0), INT64_C(2000), INT64_C(0), INT64_C(1000), "", NULL },
+    { "MuFR", 26u, 10u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 0u, 0u, 2, 0, INT64_C(0), INT64_C(2000), INT64_C(0), INT64_C(1000), "", NULL },
+    { "MuRL", 36u, 10u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 0u, 0u, 2, 0, INT64_C(0), INT64_C(2000), INT64_C(0), INT64_C(1000), "", NULL },
+    { "MuRR", 46u, 10u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 0u, 0u, 2, 0, INT64_C(0), INT64_C(2000), INT64_C(0), INT64_C(1000), "", NULL },
+    { "QualMuRL", 56u, 2u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 4u, 0u, 1000, 0, INT64_C(0), INT64_C(3000), INT64_C(0), INT64_C(3), "", tfm_can_road_mu_wheels_qual_mu_rl_choices },
+    { "QualMuRR", 58u, 2u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 4u, 0u, 1000, 0, INT64_C(0), INT64_C(3000), INT64_C(0), INT64_C(3), "", tfm_can_road_mu_wheels_qual_mu_rr_choices },
+};
+
+int tfm_can_road_mu_wheels_pack(uint8_t *dst, const tfm_can_road_mu_wheels_t *src, size_t size)
+{
+    if ((dst == NULL) || (src == NULL)) {
+        return TFM_CAN_ERR_ARG;
+    }
+    if (size < 8u) {
+        return TFM_CAN_ERR_SIZE;
+    }
+    /* straight-line, per byte: the bits of every signal in it */
+    dst[0] = (uint8_t)(uint32_t)src->crc8;
+    dst[1] = (uint8_t)(((uint32_t)src->alive_counter & 0xFu) | (((uint32_t)src->qual_mu_fl & 0x3u) << 4) | ((uint32_t)src->qual_mu_fr << 6));
+    dst[2] = (uint8_t)(uint32_t)src->mu_fl;
+    dst[3] = (uint8_t)((((uint32_t)src->mu_fl >> 8) & 0x3u) | ((uint32_t)src->mu_fr << 2));
+    dst[4] = (uint8_t)((((uint32_t)src->mu_fr >> 6) & 0xFu) | ((uint32_t)src->mu_rl << 4));
+    dst[5] = (uint8_t)((((uint32_t)src->mu_rl >> 4) & 0x3Fu) | ((uint32_t)src->mu_rr << 6));
+    dst[6] = (uint8_t)((uint32_t)src->mu_rr >> 2);
+    dst[7] = (uint8_t)(((uint32_t)src->qual_mu_rl & 0x3u) | (((uint32_t)src->qual_mu_rr & 0x3u) << 2));
+    return (int)8u;
+}
+
+int tfm_can_road_mu_wheels_unpack(tfm_can_road_mu_wheels_t *dst, const uint8_t *src, size_t size)
+{
+    if ((dst == NULL) || (src == NULL)) {
+        return TFM_CAN_ERR_ARG;
+    }
+    if (size < 8u) {
+        return TFM_CAN_ERR_SIZE;
+    }
+    /* straight-line, per signal: its byte segments, sign extension by mask */
+    dst->crc8 = (uint8_t)(uint32_t)src[0];
+    dst->alive_counter = (uint8_t)((uint32_t)src[1] & 0xFu);
+    dst->qual_mu_fl = (uint8_t)(((uint32_t)src[1] >> 4) & 0x3u);
+    dst->qual_mu_fr = (uint8_t)((uint32_t)src[1] >> 6);
+    dst->mu_fl = (uint16_t)((uint32_t)src[2] | (((uint32_t)src[3] & 0x3u) << 8));
+    dst->mu_fr = (uint16_t)(((uint32_t)src[3] >> 2) | (((uint32_t)src[4] & 0xFu) << 6));
+    dst->mu_rl = (uint16_t)(((uint32_t)src[4] >> 4) | (((uint32_t)src[5] & 0x3Fu) << 4));
+    dst->mu_rr = (uint16_t)(((uint32_t)src[5] >> 6) | ((uint32_t)src[6] << 2));
+    dst->qual_mu_rl = (uint8_t)((uint32_t)src[7] & 0x3u);
+    dst->qual_mu_rr = (uint8_t)(((uint32_t)src[7] >> 2) & 0x3u);
+    return TFM_CAN_OK;
+}
+
+int tfm_can_road_mu_wheels_init(tfm_can_road_mu_wheels_t *msg)
+{
+    if (msg == NULL) {
+        return TFM_CAN_ERR_ARG;
+    }
+    (void)memset(msg, 0, sizeof(*msg));
+    return TFM_CAN_OK;
+}
+
+uint8_t tfm_can_road_mu_wheels_crc8_encode(int32_t phys)
+{
+    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[0], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_crc8_decode(uint8_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[0], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_crc8_is_in_range(uint8_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[0], (int64_t)raw);
+}
+
+uint8_t tfm_can_road_mu_wheels_alive_counter_encode(int32_t phys)
+{
+    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[1], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_alive_counter_decode(uint8_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[1], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_alive_counter_is_in_range(uint8_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[1], (int64_t)raw);
+}
+
+uint8_t tfm_can_road_mu_wheels_qual_mu_fl_encode(int32_t phys)
+{
+    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[2], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_qual_mu_fl_decode(uint8_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[2], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_qual_mu_fl_is_in_range(uint8_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[2], (int64_t)raw);
+}
+
+uint8_t tfm_can_road_mu_wheels_qual_mu_fr_encode(int32_t phys)
+{
+    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[3], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_qual_mu_fr_decode(uint8_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[3], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_qual_mu_fr_is_in_range(uint8_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[3], (int64_t)raw);
+}
+
+uint16_t tfm_can_road_mu_wheels_mu_fl_encode(int32_t phys)
+{
+    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[4], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_mu_fl_decode(uint16_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[4], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_mu_fl_is_in_range(uint16_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[4], (int64_t)raw);
+}
+
+uint16_t tfm_can_road_mu_wheels_mu_fr_encode(int32_t phys)
+{
+    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[5], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_mu_fr_decode(uint16_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[5], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_mu_fr_is_in_range(uint16_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[5], (int64_t)raw);
+}
+
+uint16_t tfm_can_road_mu_wheels_mu_rl_encode(int32_t phys)
+{
+    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[6], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_mu_rl_decode(uint16_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[6], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_mu_rl_is_in_range(uint16_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[6], (int64_t)raw);
+}
+
+uint16_t tfm_can_road_mu_wheels_mu_rr_encode(int32_t phys)
+{
+    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[7], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_mu_rr_decode(uint16_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[7], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_mu_rr_is_in_range(uint16_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[7], (int64_t)raw);
+}
+
+uint8_t tfm_can_road_mu_wheels_qual_mu_rl_encode(int32_t phys)
+{
+    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[8], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_qual_mu_rl_decode(uint8_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[8], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_qual_mu_rl_is_in_range(uint8_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[8], (int64_t)raw);
+}
+
+uint8_t tfm_can_road_mu_wheels_qual_mu_rr_encode(int32_t phys)
+{
+    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[9], (int64_t)phys);
+}
+
+int32_t tfm_can_road_mu_wheels_qual_mu_rr_decode(uint8_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_road_mu_wheels_signals[9], (int64_t)raw);
+}
+
+int tfm_can_road_mu_wheels_qual_mu_rr_is_in_range(uint8_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_road_mu_wheels_signals[9], (int64_t)raw);
+}
+
 static const tfm_can_choice_t tfm_can_forces_fl_status_choices[6] = {
     { 0, "NotAvailable" },
     { 1, "Init" },
@@ -2819,7 +3057,15 @@ static const tfm_can_choice_t tfm_can_health_timeout_road_tire_choices[2] = {
     { 0, "Ok" },
     { 1, "Timeout" },
 };
-const tfm_can_signal_t tfm_can_health_signals[12u] = {
+static const tfm_can_choice_t tfm_can_health_timeout_road_mu_wheels_choices[2] = {
+    { 0, "Ok" },
+    { 1, "Timeout" },
+};
+static const tfm_can_choice_t tfm_can_health_mu_fallback_choices[2] = {
+    { 0, "PerWheel" },
+    { 1, "VehicleMuRoad" },
+};
+const tfm_can_signal_t tfm_can_health_signals[14u] = {
     { "Crc8", 0u, 8u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_CRC, 3u, 0u, 0u, 1000, 0, INT64_C(0), INT64_C(255000), INT64_C(0), INT64_C(255), "", NULL },
     { "AliveCounter", 8u, 4u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_COUNTER, 3u, 0u, 0u, 1000, 0, INT64_C(0), INT64_C(15000), INT64_C(0), INT64_C(15), "", NULL },
     { "State", 12u, 4u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 5u, 0u, 1000, 0, INT64_C(0), INT64_C(15000), INT64_C(0), INT64_C(15), "", tfm_can_health_state_choices },
@@ -2832,6 +3078,8 @@ const tfm_can_signal_t tfm_can_health_signals[12u] = {
     { "TimeoutAccel", 59u, 1u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 2u, 0u, 1000, 0, INT64_C(0), INT64_C(1000), INT64_C(0), INT64_C(1), "", tfm_can_health_timeout_accel_choices },
     { "TimeoutWheelLoads", 60u, 1u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 2u, 0u, 1000, 0, INT64_C(0), INT64_C(1000), INT64_C(0), INT64_C(1), "", tfm_can_health_timeout_wheel_loads_choices },
     { "TimeoutRoadTire", 61u, 1u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 2u, 0u, 1000, 0, INT64_C(0), INT64_C(1000), INT64_C(0), INT64_C(1), "", tfm_can_health_timeout_road_tire_choices },
+    { "TimeoutRoadMuWheels", 62u, 1u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 2u, 0u, 1000, 0, INT64_C(0), INT64_C(1000), INT64_C(0), INT64_C(1), "", tfm_can_health_timeout_road_mu_wheels_choices },
+    { "MuFallback", 63u, 1u, TFM_CAN_INTEL, 0u, TFM_CAN_ROLE_DATA, 3u, 2u, 0u, 1000, 0, INT64_C(0), INT64_C(1000), INT64_C(0), INT64_C(1), "", tfm_can_health_mu_fallback_choices },
 };
 
 int tfm_can_health_pack(uint8_t *dst, const tfm_can_health_t *src, size_t size)
@@ -2850,7 +3098,7 @@ int tfm_can_health_pack(uint8_t *dst, const tfm_can_health_t *src, size_t size)
     dst[4] = (uint8_t)(uint32_t)src->overruns;
     dst[5] = (uint8_t)(uint32_t)src->max_step_time;
     dst[6] = (uint8_t)((uint32_t)src->max_step_time >> 8);
-    dst[7] = (uint8_t)(((uint32_t)src->timeout_wheel_speed_front & 0x1u) | (((uint32_t)src->timeout_wheel_speed_rear & 0x1u) << 1) | (((uint32_t)src->timeout_vehicle_motion & 0x1u) << 2) | (((uint32_t)src->timeout_accel & 0x1u) << 3) | (((uint32_t)src->timeout_wheel_loads & 0x1u) << 4) | (((uint32_t)src->timeout_road_tire & 0x1u) << 5));
+    dst[7] = (uint8_t)(((uint32_t)src->timeout_wheel_speed_front & 0x1u) | (((uint32_t)src->timeout_wheel_speed_rear & 0x1u) << 1) | (((uint32_t)src->timeout_vehicle_motion & 0x1u) << 2) | (((uint32_t)src->timeout_accel & 0x1u) << 3) | (((uint32_t)src->timeout_wheel_loads & 0x1u) << 4) | (((uint32_t)src->timeout_road_tire & 0x1u) << 5) | (((uint32_t)src->timeout_road_mu_wheels & 0x1u) << 6) | ((uint32_t)src->mu_fallback << 7));
     return (int)8u;
 }
 
@@ -2875,6 +3123,8 @@ int tfm_can_health_unpack(tfm_can_health_t *dst, const uint8_t *src, size_t size
     dst->timeout_accel = (uint8_t)(((uint32_t)src[7] >> 3) & 0x1u);
     dst->timeout_wheel_loads = (uint8_t)(((uint32_t)src[7] >> 4) & 0x1u);
     dst->timeout_road_tire = (uint8_t)(((uint32_t)src[7] >> 5) & 0x1u);
+    dst->timeout_road_mu_wheels = (uint8_t)(((uint32_t)src[7] >> 6) & 0x1u);
+    dst->mu_fallback = (uint8_t)((uint32_t)src[7] >> 7);
     return TFM_CAN_OK;
 }
 
@@ -3065,6 +3315,36 @@ int32_t tfm_can_health_timeout_road_tire_decode(uint8_t raw)
 int tfm_can_health_timeout_road_tire_is_in_range(uint8_t raw)
 {
     return tfm_can_signal_in_range(&tfm_can_health_signals[11], (int64_t)raw);
+}
+
+uint8_t tfm_can_health_timeout_road_mu_wheels_encode(int32_t phys)
+{
+    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[12], (int64_t)phys);
+}
+
+int32_t tfm_can_health_timeout_road_mu_wheels_decode(uint8_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_health_signals[12], (int64_t)raw);
+}
+
+int tfm_can_health_timeout_road_mu_wheels_is_in_range(uint8_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_health_signals[12], (int64_t)raw);
+}
+
+uint8_t tfm_can_health_mu_fallback_encode(int32_t phys)
+{
+    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[13], (int64_t)phys);
+}
+
+int32_t tfm_can_health_mu_fallback_decode(uint8_t raw)
+{
+    return (int32_t)tfm_can_signal_decode(&tfm_can_health_signals[13], (int64_t)raw);
+}
+
+int tfm_can_health_mu_fallback_is_in_range(uint8_t raw)
+{
+    return tfm_can_signal_in_range(&tfm_can_health_signals[13], (int64_t)raw);
 }
 
 static const tfm_can_choice_t tfm_can_health_calib_table_status_choices[4] = {
@@ -3389,6 +3669,7 @@ const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT] = {
     { "TFM_Accel", 0x0B1u, 8u, 0u, 10u, 0x10B1u, 8u, 0, 1, 1u, "ESC", tfm_can_accel_signals },
     { "TFM_WheelLoads", 0x0C0u, 8u, 0u, 10u, 0x10C0u, 8u, 0, 1, 1u, "ESC", tfm_can_wheel_loads_signals },
     { "TFM_RoadTire", 0x0C1u, 8u, 0u, 10u, 0x10C1u, 9u, 0, 1, 1u, "ESC", tfm_can_road_tire_signals },
+    { "TFM_RoadMuWheels", 0x0C2u, 8u, 0u, 10u, 0x10C2u, 10u, 0, 1, 1u, "ESC", tfm_can_road_mu_wheels_signals },
     { "TFM_ForcesFL", 0x200u, 8u, 0u, 10u, 0x1200u, 7u, 0, 1, 0u, "TFM", tfm_can_forces_fl_signals },
     { "TFM_ForcesFR", 0x201u, 8u, 0u, 10u, 0x1201u, 7u, 0, 1, 0u, "TFM", tfm_can_forces_fr_signals },
     { "TFM_ForcesRL", 0x202u, 8u, 0u, 10u, 0x1202u, 7u, 0, 1, 0u, "TFM", tfm_can_forces_rl_signals },
@@ -3398,7 +3679,7 @@ const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT] = {
     { "TFM_LimitsRL", 0x212u, 8u, 0u, 10u, 0x1212u, 8u, 0, 1, 0u, "TFM", tfm_can_limits_rl_signals },
     { "TFM_LimitsRR", 0x213u, 8u, 0u, 10u, 0x1213u, 8u, 0, 1, 0u, "TFM", tfm_can_limits_rr_signals },
     { "TFM_DriveLimits", 0x220u, 8u, 0u, 10u, 0x1220u, 7u, 0, 1, 0u, "TFM", tfm_can_drive_limits_signals },
-    { "TFM_Health", 0x300u, 8u, 0u, 100u, 0x1300u, 12u, 0, 1, 0u, "TFM", tfm_can_health_signals },
+    { "TFM_Health", 0x300u, 8u, 0u, 100u, 0x1300u, 14u, 0, 1, 0u, "TFM", tfm_can_health_signals },
     { "TFM_HealthCalib", 0x301u, 8u, 0u, 100u, 0x1301u, 5u, 0, 1, 0u, "TFM", tfm_can_health_calib_signals },
     { "TFM_HealthFaults", 0x302u, 8u, 0u, 100u, 0x1302u, 8u, 0, 1, 0u, "TFM", tfm_can_health_faults_signals },
 };

@@ -40,7 +40,7 @@
 extern "C" {
 #endif
 
-#define TFM_CAN_MESSAGE_COUNT 18u
+#define TFM_CAN_MESSAGE_COUNT 19u
 /** Descriptor table of every message, in DBC order. */
 extern const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT];
 
@@ -402,7 +402,7 @@ typedef struct {
     uint8_t qual_mu;
     /** Quality of the four pressures. Raw 0..3, scale 1, offset 0, physical 0..3 (no unit); bits 14|2 Intel unsigned. */
     uint8_t qual_pressure;
-    /** Road friction estimate mu_road (dimensionless, 1.0 = dry asphalt reference of the tables). Raw 0..150, scale 0.01, offset 0, physical 0..1.5 (no unit); bits 16|8 Intel unsigned. */
+    /** Road friction estimate mu_road (dimensionless, 1.0 = dry asphalt reference of the tables), one value for the vehicle (on split-mu: the value the sender wants every wheel to assume, normally the lowest). Used for every wheel without a valid per-wheel value in TFM_RoadMuWheels (the fallback). Raw 0..150, scale 0.01, offset 0, physical 0..1.5 (no unit); bits 16|8 Intel unsigned. */
     uint8_t mu_road;
     /** Inflation pressure (gauge) of the front left tire. Raw 0..1000, scale 0.5, offset 0, physical 0..500 kPa; bits 24|10 Intel unsigned. */
     uint16_t pressure_fl;
@@ -456,13 +456,105 @@ uint16_t tfm_can_road_tire_pressure_rr_encode(int32_t phys);
 int32_t tfm_can_road_tire_pressure_rr_decode(uint16_t raw);
 int tfm_can_road_tire_pressure_rr_is_in_range(uint16_t raw);
 
+/* ---- TFM_RoadMuWheels (0x0C2), ESC -> TFM, every 10 ms ---- */
+/* Road friction potential under each wheel (per-wheel friction estimator, e.g. from the ABS/ESC slip-force observer), for split-mu. Optional: when this message is present and valid, wheel i uses Mu<i> (if QualMu<i> is Valid or Degraded); for a wheel whose QualMu<i> is Invalid or Init, and for all four wheels while this message is absent, timed out, tripped by the receive supervision (CRC, counter, length, range) or never received, the module falls back to the vehicle-wide TFM_RoadTire.MuRoad (with its QualMu). TFM_Health.TimeoutRoadMuWheels is 1 while this message is invalid, TFM_Health.MuFallback is 1 while some wheel uses MuRoad, and a wheel that uses the fallback after this message has been received once reports Status Degraded in TFM_Forces* and TFM_Limits*. A vehicle that never sends it behaves exactly as with MuRoad alone (Status not degraded by it, State not held in Init by it). */
+#define TFM_CAN_ROAD_MU_WHEELS_FRAME_ID 0x0C2u
+#define TFM_CAN_ROAD_MU_WHEELS_LENGTH 8u
+#define TFM_CAN_ROAD_MU_WHEELS_CYCLE_TIME_MS 10u
+#define TFM_CAN_ROAD_MU_WHEELS_DATA_ID 0x10C2u
+#define TFM_CAN_ROAD_MU_WHEELS_INDEX 6u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FL_INVALID_CHOICE 0u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FL_INIT_CHOICE 1u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FL_DEGRADED_CHOICE 2u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FL_VALID_CHOICE 3u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FR_INVALID_CHOICE 0u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FR_INIT_CHOICE 1u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FR_DEGRADED_CHOICE 2u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FR_VALID_CHOICE 3u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_RL_INVALID_CHOICE 0u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_RL_INIT_CHOICE 1u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_RL_DEGRADED_CHOICE 2u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_RL_VALID_CHOICE 3u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_RR_INVALID_CHOICE 0u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_RR_INIT_CHOICE 1u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_RR_DEGRADED_CHOICE 2u
+#define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_RR_VALID_CHOICE 3u
+typedef struct {
+    /** E2E CRC-8 (SAE J1850: poly 0x1D, init 0xFF, xorout 0xFF, check 0x4B over '123456789') over the data id low byte, the data id high byte (attribute TfmE2EDataId) and payload bytes 1..7 (every byte except this one). Raw 0..255, scale 1, offset 0, physical 0..255 (no unit); bits 0|8 Intel unsigned. */
+    uint8_t crc8;
+    /** Alive counter, +1 modulo 16 on every transmission of this message. Raw 0..15, scale 1, offset 0, physical 0..15 (no unit); bits 8|4 Intel unsigned. */
+    uint8_t alive_counter;
+    /** Quality of MuFL (Invalid/Init: the module uses TFM_RoadTire.MuRoad for this wheel). Raw 0..3, scale 1, offset 0, physical 0..3 (no unit); bits 12|2 Intel unsigned. */
+    uint8_t qual_mu_fl;
+    /** Quality of MuFR (Invalid/Init: the module uses TFM_RoadTire.MuRoad for this wheel). Raw 0..3, scale 1, offset 0, physical 0..3 (no unit); bits 14|2 Intel unsigned. */
+    uint8_t qual_mu_fr;
+    /** Road friction potential mu_road under the front left tire (dimensionless, 1.0 = dry asphalt reference of the tables). Raw 0..1000, scale 0.002, offset 0, physical 0..2 (no unit); bits 16|10 Intel unsigned. */
+    uint16_t mu_fl;
+    /** Road friction potential mu_road under the front right tire (dimensionless, 1.0 = dry asphalt reference of the tables). Raw 0..1000, scale 0.002, offset 0, physical 0..2 (no unit); bits 26|10 Intel unsigned. */
+    uint16_t mu_fr;
+    /** Road friction potential mu_road under the rear left tire (dimensionless, 1.0 = dry asphalt reference of the tables). Raw 0..1000, scale 0.002, offset 0, physical 0..2 (no unit); bits 36|10 Intel unsigned. */
+    uint16_t mu_rl;
+    /** Road friction potential mu_road under the rear right tire (dimensionless, 1.0 = dry asphalt reference of the tables). Raw 0..1000, scale 0.002, offset 0, physical 0..2 (no unit); bits 46|10 Intel unsigned. */
+    uint16_t mu_rr;
+    /** Quality of MuRL (Invalid/Init: the module uses TFM_RoadTire.MuRoad for this wheel). Raw 0..3, scale 1, offset 0, physical 0..3 (no unit); bits 56|2 Intel unsigned. */
+    uint8_t qual_mu_rl;
+    /** Quality of MuRR (Invalid/Init: the module uses TFM_RoadTire.MuRoad for this wheel). Raw 0..3, scale 1, offset 0, physical 0..3 (no unit); bits 58|2 Intel unsigned. */
+    uint8_t qual_mu_rr;
+} tfm_can_road_mu_wheels_t;
+/** X-macro of the fields of tfm_can_road_mu_wheels_t: X(field, type) per signal, DBC order. */
+#define TFM_CAN_ROAD_MU_WHEELS_SIGNALS(X) X(crc8, uint8_t) X(alive_counter, uint8_t) X(qual_mu_fl, uint8_t) X(qual_mu_fr, uint8_t) X(mu_fl, uint16_t) X(mu_fr, uint16_t) X(mu_rl, uint16_t) X(mu_rr, uint16_t) X(qual_mu_rl, uint8_t) X(qual_mu_rr, uint8_t)
+extern const tfm_can_signal_t tfm_can_road_mu_wheels_signals[10u];
+int tfm_can_road_mu_wheels_pack(uint8_t *dst, const tfm_can_road_mu_wheels_t *src, size_t size);
+int tfm_can_road_mu_wheels_unpack(tfm_can_road_mu_wheels_t *dst, const uint8_t *src, size_t size);
+int tfm_can_road_mu_wheels_init(tfm_can_road_mu_wheels_t *msg);
+/** Crc8: physical in 10^-3 (no unit), 0..255000. */
+uint8_t tfm_can_road_mu_wheels_crc8_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_crc8_decode(uint8_t raw);
+int tfm_can_road_mu_wheels_crc8_is_in_range(uint8_t raw);
+/** AliveCounter: physical in 10^-3 (no unit), 0..15000. */
+uint8_t tfm_can_road_mu_wheels_alive_counter_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_alive_counter_decode(uint8_t raw);
+int tfm_can_road_mu_wheels_alive_counter_is_in_range(uint8_t raw);
+/** QualMuFL: physical in 10^-3 (no unit), 0..3000. */
+uint8_t tfm_can_road_mu_wheels_qual_mu_fl_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_qual_mu_fl_decode(uint8_t raw);
+int tfm_can_road_mu_wheels_qual_mu_fl_is_in_range(uint8_t raw);
+/** QualMuFR: physical in 10^-3 (no unit), 0..3000. */
+uint8_t tfm_can_road_mu_wheels_qual_mu_fr_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_qual_mu_fr_decode(uint8_t raw);
+int tfm_can_road_mu_wheels_qual_mu_fr_is_in_range(uint8_t raw);
+/** MuFL: physical in 10^-3 (no unit), 0..2000. */
+uint16_t tfm_can_road_mu_wheels_mu_fl_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_mu_fl_decode(uint16_t raw);
+int tfm_can_road_mu_wheels_mu_fl_is_in_range(uint16_t raw);
+/** MuFR: physical in 10^-3 (no unit), 0..2000. */
+uint16_t tfm_can_road_mu_wheels_mu_fr_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_mu_fr_decode(uint16_t raw);
+int tfm_can_road_mu_wheels_mu_fr_is_in_range(uint16_t raw);
+/** MuRL: physical in 10^-3 (no unit), 0..2000. */
+uint16_t tfm_can_road_mu_wheels_mu_rl_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_mu_rl_decode(uint16_t raw);
+int tfm_can_road_mu_wheels_mu_rl_is_in_range(uint16_t raw);
+/** MuRR: physical in 10^-3 (no unit), 0..2000. */
+uint16_t tfm_can_road_mu_wheels_mu_rr_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_mu_rr_decode(uint16_t raw);
+int tfm_can_road_mu_wheels_mu_rr_is_in_range(uint16_t raw);
+/** QualMuRL: physical in 10^-3 (no unit), 0..3000. */
+uint8_t tfm_can_road_mu_wheels_qual_mu_rl_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_qual_mu_rl_decode(uint8_t raw);
+int tfm_can_road_mu_wheels_qual_mu_rl_is_in_range(uint8_t raw);
+/** QualMuRR: physical in 10^-3 (no unit), 0..3000. */
+uint8_t tfm_can_road_mu_wheels_qual_mu_rr_encode(int32_t phys);
+int32_t tfm_can_road_mu_wheels_qual_mu_rr_decode(uint8_t raw);
+int tfm_can_road_mu_wheels_qual_mu_rr_is_in_range(uint8_t raw);
+
 /* ---- TFM_ForcesFL (0x200), TFM -> ESC, every 10 ms ---- */
 /* Estimated tire forces and moment of the front left wheel, tire axes (ISO 8855 / SAE J670 wheel frame). */
 #define TFM_CAN_FORCES_FL_FRAME_ID 0x200u
 #define TFM_CAN_FORCES_FL_LENGTH 8u
 #define TFM_CAN_FORCES_FL_CYCLE_TIME_MS 10u
 #define TFM_CAN_FORCES_FL_DATA_ID 0x1200u
-#define TFM_CAN_FORCES_FL_INDEX 6u
+#define TFM_CAN_FORCES_FL_INDEX 7u
 #define TFM_CAN_FORCES_FL_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_FORCES_FL_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_FORCES_FL_STATUS_VALID_CHOICE 2u
@@ -526,7 +618,7 @@ int tfm_can_forces_fl_utilization_is_in_range(uint8_t raw);
 #define TFM_CAN_FORCES_FR_LENGTH 8u
 #define TFM_CAN_FORCES_FR_CYCLE_TIME_MS 10u
 #define TFM_CAN_FORCES_FR_DATA_ID 0x1201u
-#define TFM_CAN_FORCES_FR_INDEX 7u
+#define TFM_CAN_FORCES_FR_INDEX 8u
 #define TFM_CAN_FORCES_FR_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_FORCES_FR_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_FORCES_FR_STATUS_VALID_CHOICE 2u
@@ -590,7 +682,7 @@ int tfm_can_forces_fr_utilization_is_in_range(uint8_t raw);
 #define TFM_CAN_FORCES_RL_LENGTH 8u
 #define TFM_CAN_FORCES_RL_CYCLE_TIME_MS 10u
 #define TFM_CAN_FORCES_RL_DATA_ID 0x1202u
-#define TFM_CAN_FORCES_RL_INDEX 8u
+#define TFM_CAN_FORCES_RL_INDEX 9u
 #define TFM_CAN_FORCES_RL_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_FORCES_RL_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_FORCES_RL_STATUS_VALID_CHOICE 2u
@@ -654,7 +746,7 @@ int tfm_can_forces_rl_utilization_is_in_range(uint8_t raw);
 #define TFM_CAN_FORCES_RR_LENGTH 8u
 #define TFM_CAN_FORCES_RR_CYCLE_TIME_MS 10u
 #define TFM_CAN_FORCES_RR_DATA_ID 0x1203u
-#define TFM_CAN_FORCES_RR_INDEX 9u
+#define TFM_CAN_FORCES_RR_INDEX 10u
 #define TFM_CAN_FORCES_RR_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_FORCES_RR_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_FORCES_RR_STATUS_VALID_CHOICE 2u
@@ -718,7 +810,7 @@ int tfm_can_forces_rr_utilization_is_in_range(uint8_t raw);
 #define TFM_CAN_LIMITS_FL_LENGTH 8u
 #define TFM_CAN_LIMITS_FL_CYCLE_TIME_MS 10u
 #define TFM_CAN_LIMITS_FL_DATA_ID 0x1210u
-#define TFM_CAN_LIMITS_FL_INDEX 10u
+#define TFM_CAN_LIMITS_FL_INDEX 11u
 #define TFM_CAN_LIMITS_FL_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_LIMITS_FL_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_LIMITS_FL_STATUS_VALID_CHOICE 2u
@@ -788,7 +880,7 @@ int tfm_can_limits_fl_alpha_peak_is_in_range(uint8_t raw);
 #define TFM_CAN_LIMITS_FR_LENGTH 8u
 #define TFM_CAN_LIMITS_FR_CYCLE_TIME_MS 10u
 #define TFM_CAN_LIMITS_FR_DATA_ID 0x1211u
-#define TFM_CAN_LIMITS_FR_INDEX 11u
+#define TFM_CAN_LIMITS_FR_INDEX 12u
 #define TFM_CAN_LIMITS_FR_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_LIMITS_FR_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_LIMITS_FR_STATUS_VALID_CHOICE 2u
@@ -858,7 +950,7 @@ int tfm_can_limits_fr_alpha_peak_is_in_range(uint8_t raw);
 #define TFM_CAN_LIMITS_RL_LENGTH 8u
 #define TFM_CAN_LIMITS_RL_CYCLE_TIME_MS 10u
 #define TFM_CAN_LIMITS_RL_DATA_ID 0x1212u
-#define TFM_CAN_LIMITS_RL_INDEX 12u
+#define TFM_CAN_LIMITS_RL_INDEX 13u
 #define TFM_CAN_LIMITS_RL_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_LIMITS_RL_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_LIMITS_RL_STATUS_VALID_CHOICE 2u
@@ -928,7 +1020,7 @@ int tfm_can_limits_rl_alpha_peak_is_in_range(uint8_t raw);
 #define TFM_CAN_LIMITS_RR_LENGTH 8u
 #define TFM_CAN_LIMITS_RR_CYCLE_TIME_MS 10u
 #define TFM_CAN_LIMITS_RR_DATA_ID 0x1213u
-#define TFM_CAN_LIMITS_RR_INDEX 13u
+#define TFM_CAN_LIMITS_RR_INDEX 14u
 #define TFM_CAN_LIMITS_RR_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_LIMITS_RR_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_LIMITS_RR_STATUS_VALID_CHOICE 2u
@@ -998,7 +1090,7 @@ int tfm_can_limits_rr_alpha_peak_is_in_range(uint8_t raw);
 #define TFM_CAN_DRIVE_LIMITS_LENGTH 8u
 #define TFM_CAN_DRIVE_LIMITS_CYCLE_TIME_MS 10u
 #define TFM_CAN_DRIVE_LIMITS_DATA_ID 0x1220u
-#define TFM_CAN_DRIVE_LIMITS_INDEX 14u
+#define TFM_CAN_DRIVE_LIMITS_INDEX 15u
 #define TFM_CAN_DRIVE_LIMITS_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_DRIVE_LIMITS_STATUS_INIT_CHOICE 1u
 #define TFM_CAN_DRIVE_LIMITS_STATUS_VALID_CHOICE 2u
@@ -1062,7 +1154,7 @@ int tfm_can_drive_limits_fx_max_drive_rr_is_in_range(uint16_t raw);
 #define TFM_CAN_HEALTH_LENGTH 8u
 #define TFM_CAN_HEALTH_CYCLE_TIME_MS 100u
 #define TFM_CAN_HEALTH_DATA_ID 0x1300u
-#define TFM_CAN_HEALTH_INDEX 15u
+#define TFM_CAN_HEALTH_INDEX 16u
 #define TFM_CAN_HEALTH_STATE_INIT_CHOICE 0u
 #define TFM_CAN_HEALTH_STATE_RUN_CHOICE 1u
 #define TFM_CAN_HEALTH_STATE_DEGRADED_CHOICE 2u
@@ -1080,6 +1172,10 @@ int tfm_can_drive_limits_fx_max_drive_rr_is_in_range(uint16_t raw);
 #define TFM_CAN_HEALTH_TIMEOUT_WHEEL_LOADS_TIMEOUT_CHOICE 1u
 #define TFM_CAN_HEALTH_TIMEOUT_ROAD_TIRE_OK_CHOICE 0u
 #define TFM_CAN_HEALTH_TIMEOUT_ROAD_TIRE_TIMEOUT_CHOICE 1u
+#define TFM_CAN_HEALTH_TIMEOUT_ROAD_MU_WHEELS_OK_CHOICE 0u
+#define TFM_CAN_HEALTH_TIMEOUT_ROAD_MU_WHEELS_TIMEOUT_CHOICE 1u
+#define TFM_CAN_HEALTH_MU_FALLBACK_PER_WHEEL_CHOICE 0u
+#define TFM_CAN_HEALTH_MU_FALLBACK_VEHICLE_MU_ROAD_CHOICE 1u
 typedef struct {
     /** E2E CRC-8 (SAE J1850: poly 0x1D, init 0xFF, xorout 0xFF, check 0x4B over '123456789') over the data id low byte, the data id high byte (attribute TfmE2EDataId) and payload bytes 1..7 (every byte except this one). Raw 0..255, scale 1, offset 0, physical 0..255 (no unit); bits 0|8 Intel unsigned. */
     uint8_t crc8;
@@ -1105,10 +1201,14 @@ typedef struct {
     uint8_t timeout_wheel_loads;
     /** 1 while input message TFM_RoadTire is timed out or invalid (receive supervision). Raw 0..1, scale 1, offset 0, physical 0..1 (no unit); bits 61|1 Intel unsigned. */
     uint8_t timeout_road_tire;
+    /** 1 while input message TFM_RoadMuWheels is timed out or invalid (receive supervision), including never received (a vehicle without per-wheel friction): the vehicle-wide MuRoad is used for every wheel. Raw 0..1, scale 1, offset 0, physical 0..1 (no unit); bits 62|1 Intel unsigned. */
+    uint8_t timeout_road_mu_wheels;
+    /** 1 while at least one wheel uses the vehicle-wide TFM_RoadTire.MuRoad instead of its TFM_RoadMuWheels value (message invalid, or that wheel's QualMu Invalid/Init). Raw 0..1, scale 1, offset 0, physical 0..1 (no unit); bits 63|1 Intel unsigned. */
+    uint8_t mu_fallback;
 } tfm_can_health_t;
 /** X-macro of the fields of tfm_can_health_t: X(field, type) per signal, DBC order. */
-#define TFM_CAN_HEALTH_SIGNALS(X) X(crc8, uint8_t) X(alive_counter, uint8_t) X(state, uint8_t) X(cycle_count, uint16_t) X(overruns, uint8_t) X(max_step_time, uint16_t) X(timeout_wheel_speed_front, uint8_t) X(timeout_wheel_speed_rear, uint8_t) X(timeout_vehicle_motion, uint8_t) X(timeout_accel, uint8_t) X(timeout_wheel_loads, uint8_t) X(timeout_road_tire, uint8_t)
-extern const tfm_can_signal_t tfm_can_health_signals[12u];
+#define TFM_CAN_HEALTH_SIGNALS(X) X(crc8, uint8_t) X(alive_counter, uint8_t) X(state, uint8_t) X(cycle_count, uint16_t) X(overruns, uint8_t) X(max_step_time, uint16_t) X(timeout_wheel_speed_front, uint8_t) X(timeout_wheel_speed_rear, uint8_t) X(timeout_vehicle_motion, uint8_t) X(timeout_accel, uint8_t) X(timeout_wheel_loads, uint8_t) X(timeout_road_tire, uint8_t) X(timeout_road_mu_wheels, uint8_t) X(mu_fallback, uint8_t)
+extern const tfm_can_signal_t tfm_can_health_signals[14u];
 int tfm_can_health_pack(uint8_t *dst, const tfm_can_health_t *src, size_t size);
 int tfm_can_health_unpack(tfm_can_health_t *dst, const uint8_t *src, size_t size);
 int tfm_can_health_init(tfm_can_health_t *msg);
@@ -1160,6 +1260,14 @@ int tfm_can_health_timeout_wheel_loads_is_in_range(uint8_t raw);
 uint8_t tfm_can_health_timeout_road_tire_encode(int32_t phys);
 int32_t tfm_can_health_timeout_road_tire_decode(uint8_t raw);
 int tfm_can_health_timeout_road_tire_is_in_range(uint8_t raw);
+/** TimeoutRoadMuWheels: physical in 10^-3 (no unit), 0..1000. */
+uint8_t tfm_can_health_timeout_road_mu_wheels_encode(int32_t phys);
+int32_t tfm_can_health_timeout_road_mu_wheels_decode(uint8_t raw);
+int tfm_can_health_timeout_road_mu_wheels_is_in_range(uint8_t raw);
+/** MuFallback: physical in 10^-3 (no unit), 0..1000. */
+uint8_t tfm_can_health_mu_fallback_encode(int32_t phys);
+int32_t tfm_can_health_mu_fallback_decode(uint8_t raw);
+int tfm_can_health_mu_fallback_is_in_range(uint8_t raw);
 
 /* ---- TFM_HealthCalib (0x301), TFM -> ESC, every 100 ms ---- */
 /* Identity and integrity of the calibration table set (blob) in use. */
@@ -1167,7 +1275,7 @@ int tfm_can_health_timeout_road_tire_is_in_range(uint8_t raw);
 #define TFM_CAN_HEALTH_CALIB_LENGTH 8u
 #define TFM_CAN_HEALTH_CALIB_CYCLE_TIME_MS 100u
 #define TFM_CAN_HEALTH_CALIB_DATA_ID 0x1301u
-#define TFM_CAN_HEALTH_CALIB_INDEX 16u
+#define TFM_CAN_HEALTH_CALIB_INDEX 17u
 #define TFM_CAN_HEALTH_CALIB_TABLE_STATUS_NOT_LOADED_CHOICE 0u
 #define TFM_CAN_HEALTH_CALIB_TABLE_STATUS_VALID_CHOICE 1u
 #define TFM_CAN_HEALTH_CALIB_TABLE_STATUS_CRC_ERROR_CHOICE 2u
@@ -1217,7 +1325,7 @@ int tfm_can_health_calib_table_crc_is_in_range(uint32_t raw);
 #define TFM_CAN_HEALTH_FAULTS_LENGTH 8u
 #define TFM_CAN_HEALTH_FAULTS_CYCLE_TIME_MS 100u
 #define TFM_CAN_HEALTH_FAULTS_DATA_ID 0x1302u
-#define TFM_CAN_HEALTH_FAULTS_INDEX 17u
+#define TFM_CAN_HEALTH_FAULTS_INDEX 18u
 typedef struct {
     /** E2E CRC-8 (SAE J1850: poly 0x1D, init 0xFF, xorout 0xFF, check 0x4B over '123456789') over the data id low byte, the data id high byte (attribute TfmE2EDataId) and payload bytes 1..7 (every byte except this one). Raw 0..255, scale 1, offset 0, physical 0..255 (no unit); bits 0|8 Intel unsigned. */
     uint8_t crc8;
@@ -1277,7 +1385,7 @@ int tfm_can_health_faults_range_errors_is_in_range(uint8_t raw);
 
 /** X-macro of every message, DBC order: X(msg, MSG) with tfm_can_<msg>_t and
  *  TFM_CAN_<MSG>_... (e.g. for tests: X(msg, MSG) -> TFM_CAN_<MSG>_SIGNALS(...)). */
-#define TFM_CAN_MESSAGE_LIST(X) X(wheel_speed_front, WHEEL_SPEED_FRONT) X(wheel_speed_rear, WHEEL_SPEED_REAR) X(vehicle_motion, VEHICLE_MOTION) X(accel, ACCEL) X(wheel_loads, WHEEL_LOADS) X(road_tire, ROAD_TIRE) X(forces_fl, FORCES_FL) X(forces_fr, FORCES_FR) X(forces_rl, FORCES_RL) X(forces_rr, FORCES_RR) X(limits_fl, LIMITS_FL) X(limits_fr, LIMITS_FR) X(limits_rl, LIMITS_RL) X(limits_rr, LIMITS_RR) X(drive_limits, DRIVE_LIMITS) X(health, HEALTH) X(health_calib, HEALTH_CALIB) X(health_faults, HEALTH_FAULTS)
+#define TFM_CAN_MESSAGE_LIST(X) X(wheel_speed_front, WHEEL_SPEED_FRONT) X(wheel_speed_rear, WHEEL_SPEED_REAR) X(vehicle_motion, VEHICLE_MOTION) X(accel, ACCEL) X(wheel_loads, WHEEL_LOADS) X(road_tire, ROAD_TIRE) X(road_mu_wheels, ROAD_MU_WHEELS) X(forces_fl, FORCES_FL) X(forces_fr, FORCES_FR) X(forces_rl, FORCES_RL) X(forces_rr, FORCES_RR) X(limits_fl, LIMITS_FL) X(limits_fr, LIMITS_FR) X(limits_rl, LIMITS_RL) X(limits_rr, LIMITS_RR) X(drive_limits, DRIVE_LIMITS) X(health, HEALTH) X(health_calib, HEALTH_CALIB) X(health_faults, HEALTH_FAULTS)
 
 #ifdef __cplusplus
 }

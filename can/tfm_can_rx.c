@@ -11,18 +11,34 @@
 #include "tfm_can_e2e.h"
 #include "tfm_can_msgs.h"
 
-#define ENTRY(id_, msg_)                                                    \
-    { (id_), 8u, 4u, 2u, 1u, TFM_CAN_##msg_##_DATA_ID,                      \
-      TFM_CAN_##msg_##_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,                       \
-      &tfm_can_messages[TFM_CAN_##msg_##_INDEX] }
-
+/* The supervision table, written out entry by entry (no token-pasting macro:
+ * MISRA C:2012 Rule 20.10). Every entry: length 8, 4-bit counter, max delta 2,
+ * CRC on, the message's E2E data id and cycle time from the generated codec,
+ * timeout 3 periods, trip at score 3, score max 6, range check against the
+ * message's DBC descriptor. tests/can/test_tfm_can_rx.c checks every field of
+ * every entry against the descriptors, so a hand edit cannot drift. */
 const tfm_can_rx_entry_t tfm_can_rx_inputs[TFM_CAN_RX_INPUT_COUNT] = {
-    ENTRY(TFM_CAN_WHEEL_SPEED_FRONT_FRAME_ID, WHEEL_SPEED_FRONT),
-    ENTRY(TFM_CAN_WHEEL_SPEED_REAR_FRAME_ID, WHEEL_SPEED_REAR),
-    ENTRY(TFM_CAN_VEHICLE_MOTION_FRAME_ID, VEHICLE_MOTION),
-    ENTRY(TFM_CAN_ACCEL_FRAME_ID, ACCEL),
-    ENTRY(TFM_CAN_WHEEL_LOADS_FRAME_ID, WHEEL_LOADS),
-    ENTRY(TFM_CAN_ROAD_TIRE_FRAME_ID, ROAD_TIRE),
+    { TFM_CAN_WHEEL_SPEED_FRONT_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_WHEEL_SPEED_FRONT_DATA_ID,
+      TFM_CAN_WHEEL_SPEED_FRONT_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      &tfm_can_messages[TFM_CAN_WHEEL_SPEED_FRONT_INDEX] },
+    { TFM_CAN_WHEEL_SPEED_REAR_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_WHEEL_SPEED_REAR_DATA_ID,
+      TFM_CAN_WHEEL_SPEED_REAR_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      &tfm_can_messages[TFM_CAN_WHEEL_SPEED_REAR_INDEX] },
+    { TFM_CAN_VEHICLE_MOTION_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_VEHICLE_MOTION_DATA_ID,
+      TFM_CAN_VEHICLE_MOTION_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      &tfm_can_messages[TFM_CAN_VEHICLE_MOTION_INDEX] },
+    { TFM_CAN_ACCEL_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_ACCEL_DATA_ID,
+      TFM_CAN_ACCEL_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      &tfm_can_messages[TFM_CAN_ACCEL_INDEX] },
+    { TFM_CAN_WHEEL_LOADS_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_WHEEL_LOADS_DATA_ID,
+      TFM_CAN_WHEEL_LOADS_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      &tfm_can_messages[TFM_CAN_WHEEL_LOADS_INDEX] },
+    { TFM_CAN_ROAD_TIRE_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_ROAD_TIRE_DATA_ID,
+      TFM_CAN_ROAD_TIRE_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      &tfm_can_messages[TFM_CAN_ROAD_TIRE_INDEX] },
+    { TFM_CAN_ROAD_MU_WHEELS_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_ROAD_MU_WHEELS_DATA_ID,
+      TFM_CAN_ROAD_MU_WHEELS_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      &tfm_can_messages[TFM_CAN_ROAD_MU_WHEELS_INDEX] },
 };
 
 static void inc16(uint16_t *c, uint32_t n)
@@ -233,7 +249,7 @@ uint32_t tfm_can_rx_invalid_mask(const tfm_can_rx_t *rx)
         return 0xFFFFFFFFu;
     }
     for (uint32_t i = 0u; i < rx->count; i++) {
-        mask |= (rx->slots[i].status == (uint8_t)TFM_CAN_RX_INVALID) ? (1u << i) : 0u;
+        mask |= ((rx->slots[i].status == (uint8_t)TFM_CAN_RX_INVALID) ? (1u << i) : 0u);
     }
     return mask;
 }

@@ -137,11 +137,14 @@ typedef struct {
 #define TFM_CAN_RX_ERR_ENTRY   (-2) /**< an entry has a field out of its range */
 #define TFM_CAN_RX_ERR_DUP     (-3) /**< two entries with the same id */
 
-/** The supervision table of the six tirefm input messages, in DBC order
- *  (index = bit of the TFM_Health Timeout* flags): length 8, 4-bit counter,
- *  max delta 2 (one lost frame tolerated), CRC on, timeout 3 periods, trip at
- *  score 3, score max 6, range check against the DBC descriptor. */
-#define TFM_CAN_RX_INPUT_COUNT 6u
+/** The supervision table of the seven tirefm input messages, in DBC order
+ *  (index = DBC message index = bit of the TFM_Health Timeout* flags):
+ *  length 8, 4-bit counter, max delta 2 (one lost frame tolerated), CRC on,
+ *  timeout 3 periods, trip at score 3, score max 6, range check against the
+ *  DBC descriptor. Entry 6 (TFM_RoadMuWheels, per-wheel road friction) is an
+ *  optional input: the firmware falls back to TFM_RoadTire MuRoad while it is
+ *  INVALID (firmware/tfm_app.h). */
+#define TFM_CAN_RX_INPUT_COUNT 7u
 extern const tfm_can_rx_entry_t tfm_can_rx_inputs[TFM_CAN_RX_INPUT_COUNT];
 
 /** Set up rx for table[0..count-1] (the table must outlive rx); every slot
