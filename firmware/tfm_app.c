@@ -19,7 +19,8 @@ enum { SIG_STATUS = 2 };
 enum { FORCES_FX = 3, FORCES_FY = 4, FORCES_MZ = 5, FORCES_UTIL = 6 };
 enum { LIMITS_FX_MAX_BRAKE = 3, LIMITS_FY_MAX = 4, LIMITS_SLIP_BRAKE = 5, LIMITS_SLIP_DRIVE = 6, LIMITS_ALPHA = 7 };
 enum { DRIVE_FX_MAX0 = 3 }; /* FxMaxDriveFL, FR, RL, RR follow */
-enum { HEALTH_STATE = 2, HEALTH_CYCLES = 3, HEALTH_OVERRUNS = 4, HEALTH_MAX_STEP = 5, HEALTH_TIMEOUT0 = 6 };
+enum { HEALTH_STATE = 2, HEALTH_CYCLES = 3, HEALTH_OVERRUNS = 4, HEALTH_MAX_STEP = 5, HEALTH_TIMEOUT0 = 6,
+       HEALTH_MU_FALLBACK = 13 };
 enum { CALIB_STATUS = 2, CALIB_ID = 3, CALIB_CRC = 4 };
 enum { FAULT_CRC = 2, FAULT_COUNTER = 3, FAULT_LOST = 4, FAULT_DLC = 5, FAULT_TIMEOUT = 6, FAULT_RANGE = 7 };
 
@@ -36,6 +37,7 @@ enum { OUT_VALID = 2u, OUT_DEGRADED = 3u, OUT_SAFE_VALUE = 4u };
 #define K_STEER_Q16      429497    /* 0.0001 rad   -> Q16.16 */
 #define K_VY_Q16         4294967   /* 0.001 m/s    -> Q16.16: 65.536 in Q16.16 */
 #define K_MU_Q16         42949673  /* 0.01         -> Q16.16 */
+#define K_MU_WHEEL_Q16   8589935   /* 0.002        -> Q16.16: 131.072 in Q16.16 */
 #define K_FZ_Q12         20480     /* 5 N          -> Q20.12: exact integer multiplier */
 #define K_PRESSURE_Q16   32768     /* 0.5 kPa      -> Q16.16: exact integer multiplier */
 
@@ -222,12 +224,33 @@ TFM_APP_NOINLINE static void map_inputs(tfm_app_t *app)
         const uint32_t mu_ok = ok & (uint32_t)(t.qual_mu >= QUAL_USABLE_MIN);
         const uint32_t p_ok = ok & (uint32_t)(t.qual_pressure >= QUAL_USABLE_MIN);
         const int32_t mu_q16 = tfm_mul_q((int32_t)t.mu_road, K_MU_Q16, 16u);
-        for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
-            in->wheel[w].mu_road_q16 = mu_q16;
-            in->wheel[w].pressure_q16 = (int32_t)p_raw[w] * K_PRESSURE_Q16; /* <= 1000 x 32768 */
-            wheel_valid[w] |= ((uint32_t)TFM_IN_MU_ROAD & mask_if(mu_ok)) |
-                              ((uint32_t)TFM_IN_PRESSURE & mask_if(p_ok));
+
+        /* per-wheel road friction (TFM_RoadMuWheels, optional): wheel w uses
+         * its own Mu<w> when the message is OK / HOLD and QualMu<w> is Valid
+         * or Degraded, else the vehicle-wide MuRoad above (the fallback) */
+        tfm_can_road_mu_wheels_t mw;
+        const uint32_t ok_w = (uint32_t)(tfm_can_rx_get(&app->rx, TFM_CAN_ROAD_MU_WHEELS_INDEX, payload) != TFM_CAN_RX_INVALID);
+        (void)memset(&mw, 0, sizeof mw);
+        if (ok_w != 0u) {
+            (void)tfm_can_road_mu_wheels_unpack(&mw, payload, sizeof payload);
         }
+        const uint16_t muw_raw[TFM_EST_WHEELS] = {mw.mu_fl, mw.mu_fr, mw.mu_rl, mw.mu_rr};
+        const uint32_t muw_qual[TFM_EST_WHEELS] = {mw.qual_mu_fl, mw.qual_mu_fr, mw.qual_mu_rl, mw.qual_mu_rr};
+        /* once received, losing the per-wheel values degrades the wheels that fall back */
+        const uint32_t muw_seen = mask_if(app->seen_inputs & (1u << TFM_CAN_ROAD_MU_WHEELS_INDEX));
+        uint32_t fallback = 0u;
+        for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
+            const uint32_t own = ok_w & (uint32_t)(muw_qual[w] >= QUAL_USABLE_MIN);
+            const uint32_t own_mask = mask_if(own);
+            const int32_t muw_q16 = tfm_mul_q((int32_t)muw_raw[w], K_MU_WHEEL_Q16, 16u); /* <= 1000 -> 2.0 */
+            in->wheel[w].mu_road_q16 = (int32_t)(((uint32_t)muw_q16 & own_mask) | ((uint32_t)mu_q16 & ~own_mask));
+            in->wheel[w].pressure_q16 = (int32_t)p_raw[w] * K_PRESSURE_Q16; /* <= 1000 x 32768 */
+            wheel_valid[w] |= ((uint32_t)TFM_IN_MU_ROAD & mask_if(own | mu_ok)) |
+                              ((uint32_t)TFM_IN_PRESSURE & mask_if(p_ok));
+            fallback |= ((own ^ 1u) & mu_ok) << w;
+        }
+        app->mu_fallback = (uint8_t)fallback;
+        app->mu_degraded = (uint8_t)(fallback & muw_seen);
     }
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         in->wheel[w].camber_q16 = app->cfg.camber_q16[w];
@@ -269,10 +292,12 @@ static void end_frame(tfm_app_t *app, tfm_can_frame_t *fr, const tfm_can_message
     app->tx_counter[counter_slot] = (uint8_t)((app->tx_counter[counter_slot] + 1u) % TFM_CAN_E2E_COUNTER_MOD);
 }
 
-static uint32_t wheel_status(const tfm_est_wheel_output_t *o)
+/* mu_degraded: the wheel uses the MuRoad fallback after TFM_RoadMuWheels was received */
+static uint32_t wheel_status(const tfm_est_wheel_output_t *o, uint32_t mu_degraded)
 {
     const uint32_t invalid = (uint32_t)((o->status & (uint32_t)TFM_ST_INPUT_INVALID) != 0u);
-    const uint32_t degraded = (uint32_t)((o->status & ((uint32_t)TFM_ST_INPUT_CLAMPED | (uint32_t)TFM_ST_TABLE_EDGE)) != 0u);
+    const uint32_t degraded = (uint32_t)((o->status & ((uint32_t)TFM_ST_INPUT_CLAMPED | (uint32_t)TFM_ST_TABLE_EDGE)) != 0u) |
+                              (mu_degraded & 1u);
     return (invalid != 0u) ? OUT_SAFE_VALUE : ((degraded != 0u) ? OUT_DEGRADED : OUT_VALID);
 }
 
@@ -280,7 +305,7 @@ TFM_APP_NOINLINE static uint32_t emit_wheel_frames(tfm_app_t *app, tfm_can_frame
 {
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         const tfm_est_wheel_output_t *o = &app->out.wheel[w];
-        const uint32_t status = wheel_status(o);
+        const uint32_t status = wheel_status(o, (uint32_t)app->mu_degraded >> w);
 
         const tfm_can_message_t *fm = &tfm_can_messages[TFM_CAN_FORCES_FL_INDEX + w];
         tfm_can_frame_t *f = &tx[w];
@@ -311,7 +336,7 @@ TFM_APP_NOINLINE static uint32_t emit_wheel_frames(tfm_app_t *app, tfm_can_frame
     uint32_t worst = OUT_VALID;
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         const tfm_est_wheel_output_t *o = &app->out.wheel[w];
-        const uint32_t st = wheel_status(o);
+        const uint32_t st = wheel_status(o, (uint32_t)app->mu_degraded >> w);
         worst = (st > worst) ? st : worst;
         put_fixed(d->data, &dm->signals[DRIVE_FX_MAX0 + (int32_t)w], o->fx_max_drive_q12, 12u);
     }
@@ -339,6 +364,7 @@ TFM_APP_NOINLINE static uint32_t emit_health(tfm_app_t *app, uint32_t which, tfm
         for (uint32_t i = 0u; i < TFM_CAN_RX_INPUT_COUNT; i++) {
             put_raw(f->data, &m->signals[HEALTH_TIMEOUT0 + (int32_t)i], (int64_t)((invalid >> i) & 1u));
         }
+        put_raw(f->data, &m->signals[HEALTH_MU_FALLBACK], (int64_t)(app->mu_fallback != 0u));
     } else if (which == 1u) {
         put_raw(f->data, &m->signals[CALIB_STATUS], 1); /* Valid: init refused any other blob */
         put_raw(f->data, &m->signals[CALIB_ID], (int64_t)app->table_id);
@@ -358,18 +384,22 @@ TFM_APP_NOINLINE static uint32_t emit_health(tfm_app_t *app, uint32_t which, tfm
 
 TFM_APP_NOINLINE static void update_state(tfm_app_t *app)
 {
-    const uint32_t all_inputs = (1u << TFM_CAN_RX_INPUT_COUNT) - 1u;
+    /* TFM_RoadMuWheels is optional: it neither holds the state in Init nor
+     * degrades it until it has been received once */
+    const uint32_t optional = 1u << TFM_CAN_ROAD_MU_WHEELS_INDEX;
+    const uint32_t required = ((1u << TFM_CAN_RX_INPUT_COUNT) - 1u) & ~optional;
     uint32_t safe_wheels = 0u;
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         safe_wheels += (uint32_t)((app->out.wheel[w].status & (uint32_t)TFM_ST_INPUT_INVALID) != 0u);
     }
     const uint32_t invalid = tfm_can_rx_invalid_mask(&app->rx);
     uint8_t state = (uint8_t)TFM_APP_STATE_RUN;
-    if (app->seen_inputs != all_inputs) {
+    const uint32_t counted = required | (app->seen_inputs & optional);
+    if ((app->seen_inputs & required) != required) {
         state = (uint8_t)TFM_APP_STATE_INIT;
     } else if (safe_wheels == TFM_EST_WHEELS) {
         state = (uint8_t)TFM_APP_STATE_SAFE;
-    } else if ((invalid != 0u) || (safe_wheels != 0u)) {
+    } else if (((invalid & counted) != 0u) || (safe_wheels != 0u) || (app->mu_degraded != 0u)) {
         state = (uint8_t)TFM_APP_STATE_DEGRADED;
     } else {
         state = (uint8_t)TFM_APP_STATE_RUN;

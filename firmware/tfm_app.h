@@ -36,14 +36,28 @@
  * The vehicle's lateral speed is TFM_Accel LatSpeed (valid with QualVy
  * Degraded or Valid; without it every wheel outputs its safe value, as for
  * any needed input). Inputs the DBC does not carry: camber (the configured
- * static camber) and per-wheel road friction (one MuRoad for the vehicle).
+ * static camber).
+ *
+ * Road friction per wheel (split-mu): wheel w's mu_road is TFM_RoadMuWheels
+ * Mu<w> when that message is OK / HOLD and QualMu<w> is Valid or Degraded;
+ * otherwise (message absent, never received, timed out, tripped, or that
+ * wheel's quality Invalid / Init) the vehicle-wide TFM_RoadTire MuRoad (with
+ * QualMu) is the fallback; with neither the wheel has no valid friction input
+ * and outputs its safe value. Flags: TFM_Health TimeoutRoadMuWheels (the
+ * message INVALID, as every Timeout* flag), MuFallback (some wheel uses
+ * MuRoad); Status of TFM_Forces* / TFM_Limits* is Degraded for a wheel that
+ * uses MuRoad after TFM_RoadMuWheels has been received once (a lost per-wheel
+ * source). A vehicle that never sends TFM_RoadMuWheels runs as with MuRoad
+ * alone: Status and State are not degraded by it, only the two flags show it.
  * Steer angle is the road-wheel angle of both front wheels.
  * TFM_Limits* FxMaxBrake = fx_max_brake; TFM_DriveLimits FxMaxDrive* =
  * fx_max_drive of each wheel, Status = the worst of the four wheels.
  *
- * Health: State Init until every input message has been received once, Run,
- * Degraded while some input message is INVALID or some wheel outputs its
- * safe value (e.g. a quality signal "Invalid"), SafeState while every wheel
+ * Health: State Init until every input message except the optional
+ * TFM_RoadMuWheels has been received once, Run, Degraded while some input
+ * message is INVALID (TFM_RoadMuWheels only once it has been received), some
+ * wheel outputs its safe value (e.g. a quality signal "Invalid") or some wheel
+ * uses the MuRoad fallback after TFM_RoadMuWheels was received, SafeState while every wheel
  * outputs its safe value; TableId = low 16 bits of the CRC-32 of the blob's tire id
  * string, TableCrc = the blob's CRC-32; fault counters saturate at 255.
  */
@@ -100,6 +114,8 @@ typedef struct {
     uint16_t table_id;
     uint8_t tx_counter[TFM_APP_TX_MAX + 3u]; /**< alive counters: forces x4, limits x4, drive limits, health x3 */
     uint8_t state;
+    uint8_t mu_fallback;            /**< bit w: wheel w uses TFM_RoadTire MuRoad (no valid per-wheel value) */
+    uint8_t mu_degraded;            /**< bit w: ... after TFM_RoadMuWheels was received once (Status Degraded) */
     uint8_t slot100;                /**< cycle modulo 100 (own counter: 2^32 is no multiple of 100) */
 } tfm_app_t;
 
