@@ -88,6 +88,14 @@ void hs_can_encode_input(hs_can_tx_t *tx, int i, const hs_sensors_t *s, tfm_can_
             put(d, m, name, s->fz_n[w]);
         }
         break;
+    case TFM_CAN_ROAD_MU_WHEELS_INDEX:
+        for (int w = 0; w < HS_WHEELS; w++) {
+            snprintf(name, sizeof name, "QualMu%s", WHEEL_SUFFIX[w]);
+            put(d, m, name, 3.0);
+            snprintf(name, sizeof name, "Mu%s", WHEEL_SUFFIX[w]);
+            put(d, m, name, s->road_mu_wheel[w]);
+        }
+        break;
     default: /* TFM_CAN_ROAD_TIRE_INDEX */
         put(d, m, "QualMu", 3.0);
         put(d, m, "QualPressure", 3.0);
@@ -107,6 +115,9 @@ int hs_can_encode_inputs(hs_can_tx_t *tx, uint32_t cycle, const hs_sensors_t *s,
     const int slot = (int)(cycle % 10u);
     if (slot >= HS_CAN_INPUT_MESSAGES) {
         return 0;
+    }
+    if (slot == (int)TFM_CAN_ROAD_MU_WHEELS_INDEX && !s->road_mu_wheel_valid) {
+        return 0; /* a vehicle without per-wheel friction: the ECU falls back to MuRoad */
     }
     hs_can_encode_input(tx, slot, s, &out[0]);
     return 1;

@@ -6,7 +6,10 @@
  *
  * Input schedule: every input message has a 10 ms cycle (GenMsgCycleTime);
  * message i of the DBC is sent in the cycles with cycle % 10 == i, so the
- * six inputs are spread over the period as a real bus would. Each frame gets
+ * seven inputs are spread over the period as a real bus would. The optional
+ * TFM_RoadMuWheels (index 6, per-wheel road friction) is sent only when
+ * hs_sensors_t.road_mu_wheel_valid is set (cycle % 10 == 6 is idle otherwise,
+ * as before the message existed). Each frame gets
  * its alive counter (+1 per frame) and E2E CRC-8. Values are rounded to the
  * DBC resolution and saturated at the DBC range by the codec.
  */
@@ -22,7 +25,7 @@
 extern "C" {
 #endif
 
-#define HS_CAN_INPUT_MESSAGES 6
+#define HS_CAN_INPUT_MESSAGES 7
 
 typedef struct {
     uint8_t counter[HS_CAN_INPUT_MESSAGES];
@@ -31,7 +34,8 @@ typedef struct {
 /** Frames due in `cycle` (0 or 1 of them) into out[]; returns the count. */
 int hs_can_encode_inputs(hs_can_tx_t *tx, uint32_t cycle, const hs_sensors_t *s, tfm_can_frame_t out[1]);
 
-/** Encode one input message (DBC index 0..5) now, whatever the schedule. */
+/** Encode one input message (DBC index 0..6) now, whatever the schedule
+ *  (index 6 TFM_RoadMuWheels: Qual Valid and s->road_mu_wheel, whatever road_mu_wheel_valid). */
 void hs_can_encode_input(hs_can_tx_t *tx, int message_index, const hs_sensors_t *s, tfm_can_frame_t *out);
 
 /** Decode an output frame into the estimates (Forces*, Limits* update their

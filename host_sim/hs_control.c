@@ -25,12 +25,17 @@ void hs_abs_reset(hs_abs_state_t *s, const hs_control_input_t *in)
     for (int w = 0; w < HS_WHEELS; w++) {
         s->prev_wheel_speed_mps[w] = in->wheel_speed_mps[w];
     }
+    s->prev_vehicle_speed_mps = in->vehicle_speed_mps;
 }
 
 void hs_abs_step(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_control_input_t *in,
                  double dt_s, hs_valve_t valve[HS_WHEELS])
 {
     const double v_ref = in->vehicle_speed_mps;
+    /* vehicle deceleration (> 0 braking), first-order low pass (10 ms) */
+    const double decel_raw = (s->prev_vehicle_speed_mps - v_ref) / dt_s;
+    s->prev_vehicle_speed_mps = v_ref;
+    s->vehicle_decel_mps2 += (decel_raw - s->vehicle_decel_mps2) * fmin(1.0, dt_s / 0.010);
     for (int w = 0; w < HS_WHEELS; w++) {
         const double vw = in->wheel_speed_mps[w];
         const double wheel_decel = (vw - s->prev_wheel_speed_mps[w]) / dt_s; /* m/s^2, < 0 decelerating */
@@ -44,11 +49,17 @@ void hs_abs_step(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_control_i
         const double target = (in->estimate_valid[w] && in->peak_slip_brake[w] > 0.0)
                                   ? in->peak_slip_brake[w] : p->fallback_peak_slip;
         /* the deceleration a wheel shows when its tire is at its force limit:
-         * the vehicle's own mu g, from the module's maximum force and load */
+         * the vehicle's own mu g, from the module's maximum force and load,
+         * plus a margin; and never less than the vehicle's present
+         * deceleration plus twice the margin: a wheel rolling with the
+         * vehicle shows the vehicle's deceleration at any slip, and on
+         * split-mu the high side decelerates the car beyond the low wheel's
+         * own mu g (with per-wheel friction a low-mu wheel would otherwise be
+         * dumped at every pressure build and never brake) */
         const double mu_est = (in->fz_n[w] > 1.0 && in->estimate_valid[w])
                                   ? in->max_fx_n[w] / in->fz_n[w] : 1.0;
-        const double decel_limit = -(mu_est * HS_GRAVITY + p->decel_margin_mps2);
-
+        const double decel_limit = -fmax(mu_est * HS_GRAVITY + p->decel_margin_mps2,
+                                         s->vehicle_decel_mps2 + 2.0 * p->decel_margin_mps2);
         if (slip > target * (1.0 + p->slip_band) || wheel_decel < decel_limit) {
             valve[w] = HS_VALVE_DUMP;
             s->dumping[w] = 1;

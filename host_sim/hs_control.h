@@ -12,7 +12,12 @@
  *   braking slip  s = (v_ref - omega re) / max(v_ref, v_min), > 0 braking
  *   target        s* = the module's braking peak slip |kappa_peak| for this wheel
  *   DUMP  when s > s* (1 + band) or the wheel decelerates faster than the
- *         tire can (domega/dt re < -(Fx_max / m_wheel_share) - margin)
+ *         tire can: domega/dt re < -max(mu_est g + margin,
+ *         vehicle decel + 2 margin), mu_est = Fx_max / Fz of this wheel (the
+ *         module's per-wheel limits). The vehicle-deceleration term (10 ms
+ *         low-passed derivative of the speed reference) matters on split-mu,
+ *         where the high side decelerates the car beyond the low wheel's own
+ *         mu g: without it the low-mu wheel is dumped at every build.
  *   HOLD  when s > s* (1 - band), or while the wheel re-accelerates after a dump
  *   BUILD otherwise (pressure follows the driver's demand).
  *   Below `abs_min_speed_mps` the ABS lets the driver brake (BUILD).
@@ -58,6 +63,8 @@ typedef struct {
     int dumping[HS_WHEELS];        /**< in a dump/re-acceleration phase */
     int active;                    /**< ABS has intervened in this stop */
     unsigned yaw_delay_phase;      /**< 0..3: period counter of the front yaw-moment delay */
+    double prev_vehicle_speed_mps;
+    double vehicle_decel_mps2;     /**< low-passed (10 ms) deceleration of the speed reference, > 0 braking */
 } hs_abs_state_t;
 
 void hs_abs_params_default(hs_abs_params_t *p);

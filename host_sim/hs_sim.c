@@ -174,7 +174,9 @@ int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
             sens.fz_n[w] = truth.tire_in[w].fz_n;
             sens.pressure_kpa[w] = opt->pressure_kpa;
             sens.road_mu = fmin(sens.road_mu, truth.tire_in[w].road_mu);
+            sens.road_mu_wheel[w] = truth.tire_in[w].road_mu; /* the road model's friction under the wheel */
         }
+        sens.road_mu_wheel_valid = opt->vehicle_mu_only ? 0 : 1;
         if (opt->ecu.exchange != NULL) {
             if (opt->ecu.exchange(opt->ecu.ctx, &sens, &est) < 0) {
                 res->aborted = 1;
@@ -267,6 +269,9 @@ int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
         }
         const double yaw_ref = st.vx_mps * in.steer_rad / wheelbase;
         res->yaw_rate_dev_max_rps = fmax(res->yaw_rate_dev_max_rps, fabs(st.yaw_rate_rps - yaw_ref));
+        if (v > HS_STATS_MIN_SPEED_MPS) {
+            res->yaw_rate_dev_moving_max_rps = fmax(res->yaw_rate_dev_moving_max_rps, fabs(st.yaw_rate_rps - yaw_ref));
+        }
 
         if (opt->csv != NULL && (k % (opt->csv_decimation > 0 ? opt->csv_decimation : 1)) == 0) {
             write_csv_row(opt->csv, &st, &truth, &est, in.drive_torque_nm, controller);

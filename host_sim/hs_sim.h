@@ -52,8 +52,11 @@ typedef struct {
     double long_accel_mps2, lat_accel_mps2;
     double steer_rad;
     double fz_n[HS_WHEELS];          /**< wheel loads (from a load estimator; truth here) */
-    double road_mu;                  /**< road friction potential estimate: the lowest under the wheels (the bus carries one
-                                          value per vehicle; on split-mu the module's targets follow the low side) */
+    double road_mu;                  /**< vehicle-wide road friction potential (TFM_RoadTire MuRoad): the lowest under the
+                                          wheels (the module's fallback when no per-wheel value is valid) */
+    double road_mu_wheel[HS_WHEELS]; /**< road friction potential under each wheel (TFM_RoadMuWheels; truth here) */
+    int road_mu_wheel_valid;         /**< 1: send TFM_RoadMuWheels with road_mu_wheel; 0: do not send it (a vehicle
+                                          without per-wheel friction: the module uses road_mu for every wheel) */
     double pressure_kpa[HS_WHEELS];
 } hs_sensors_t;
 
@@ -86,6 +89,8 @@ typedef struct {
     int csv_decimation;              /**< write every Nth period (>= 1) */
     int force_controller;            /**< -1: the scenario's; else hs_controller_t */
     double brake_bar_override;       /**< > 0: replaces the scenario's brake demand */
+    int vehicle_mu_only;             /**< 1: do not send the per-wheel road friction (TFM_RoadMuWheels), only the
+                                          vehicle-wide lowest MuRoad (the bus before per-wheel friction) */
 } hs_sim_options_t;
 
 typedef struct {
@@ -101,6 +106,8 @@ typedef struct {
     double fx_rms_aligned_pct_mufz;       /**< the same against the truth at the estimate's sample time (bus latency removed) */
     double fy_rms_aligned_pct_mufz;
     double yaw_rate_dev_max_rps;
+    double yaw_rate_dev_moving_max_rps;   /**< the same while vx > 2 m/s (ABS / TCS active range; the lowest-speed
+                                               end, where the wheels lock below the ABS speed, left out) */
     double max_lock_time_s;               /**< longest continuous wheel lock above 2 m/s */
     int estimate_samples;                 /**< periods that entered the error statistics */
     int periods;

@@ -37,6 +37,9 @@ static const char USAGE[] =
     "  --pressure KPA  tire pressure of the truth tire and the sensors (default 240)\n"
     "  --no-plots      skip gnuplot\n"
     "  --no-reference  skip the locked-wheel reference run\n"
+    "  --vehicle-mu    do not send the per-wheel road friction (TFM_RoadMuWheels):\n"
+    "                  only the vehicle-wide lowest MuRoad, the ECU's fallback\n"
+    "                  (e.g. to compare split-mu braking with and without it)\n"
     "  --substeps N    vehicle integration sub-steps per 1 ms (default 5; 2 is\n"
     "                  enough above 5 m/s and makes slow hosts keep real time)\n"
     "  --compare-models  afterwards, rerun the first scenario with each estimator\n"
@@ -62,6 +65,7 @@ typedef struct {
     int compare_models;
     int reference;
     int substeps;
+    int vehicle_mu_only;
 } options_t;
 
 static uint8_t *read_file(const char *path, size_t *size)
@@ -161,6 +165,7 @@ static hs_sim_options_t run_options(const options_t *o, hs_truth_t *truth, hs_ec
     opt.ecu.exchange = hs_ecu_exchange;
     opt.pressure_kpa = o->pressure_kpa;
     opt.substeps = o->substeps;
+    opt.vehicle_mu_only = o->vehicle_mu_only;
     return opt;
 }
 
@@ -171,7 +176,7 @@ static const char *model_name(int m)
 
 int main(int argc, char **argv)
 {
-    options_t o = {"build/run", NULL, "lut_gen/tires/p205-55r16.tire", 0, 240.0, 1, 0, NULL, 0, 1, 5};
+    options_t o = {"build/run", NULL, "lut_gen/tires/p205-55r16.tire", 0, 240.0, 1, 0, NULL, 0, 1, 5, 0};
     int first = argc;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -210,6 +215,8 @@ int main(int argc, char **argv)
             o.substeps = (int)n;
         } else if (strcmp(a, "--no-reference") == 0) {
             o.reference = 0;
+        } else if (strcmp(a, "--vehicle-mu") == 0) {
+            o.vehicle_mu_only = 1;
         } else if (strcmp(a, "--compare-models") == 0) {
             o.compare_models = 1;
         } else if (strcmp(a, "--no-plots") == 0) {
@@ -351,11 +358,12 @@ int main(int argc, char **argv)
                       "\"locked_stop_distance_m\": %.3f, \"mu_g_bound_m\": %.3f, \"mean_slip\": %.4f, "
                       "\"peak_slip\": %.4f, \"max_lock_time_s\": %.3f, \"fx_rms_pct_mu_fz\": %.2f, "
                       "\"fx_rms_aligned_pct_mu_fz\": %.2f, \"fy_rms_pct_mu_fz\": %.2f, "
-                      "\"yaw_rate_dev_max_rps\": %.4f, \"distance_m\": %.3f, \"final_speed_mps\": %.3f, "
+                      "\"yaw_rate_dev_max_rps\": %.4f, \"yaw_rate_dev_moving_max_rps\": %.4f, "
+                      "\"distance_m\": %.3f, \"final_speed_mps\": %.3f, "
                       "\"checks_ok\": %s}",
                 i == first ? "" : ",", sc.name, r.stop_distance_m, r.stop_time_s, locked.stop_distance_m,
                 r.mu_g_bound_m, r.mean_slip, r.peak_slip, r.max_lock_time_s, r.fx_rms_pct_mufz,
-                r.fx_rms_aligned_pct_mufz, r.fy_rms_pct_mufz, r.yaw_rate_dev_max_rps, r.distance_m,
+                r.fx_rms_aligned_pct_mufz, r.fy_rms_pct_mufz, r.yaw_rate_dev_max_rps, r.yaw_rate_dev_moving_max_rps, r.distance_m,
                 r.final_speed_mps, ok ? "true" : "false");
         if (o.plots) {
             plot(&o, &sc);
