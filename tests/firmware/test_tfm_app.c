@@ -7,7 +7,8 @@
  *
  * Inputs come from tests/target/vec_firmware_stim.h (the same frame factory
  * the M4 vector program uses); the calibration is the built-in default
- * (firmware/tfm_default_calibration.c). One input round = the six messages,
+ * (firmware/tfm_default_calibration.c). One input round = the six messages
+ * (plus the optional TFM_RoadMuWheels when its inputs_on bit 6 is set),
  * sent every 10 cycles at cycle % 10 == 0 (the DBC period). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -76,7 +77,7 @@ static int32_t msg_index(uint32_t id)
 static void fx_cycle(fx_t *x)
 {
     if ((x->app.cycle % 10u) == 0u) {
-        for (uint32_t i = 0; i < STIM_MESSAGES; i++) {
+        for (uint32_t i = 0; i < STIM_ALL_MESSAGES; i++) {
             if ((x->inputs_on >> i) & 1u) {
                 tfm_can_frame_t f = stim_frame(&x->stim, i, &x->v);
                 tfm_can_rx_result_t r = tfm_app_receive(&x->app, &f);
@@ -180,12 +181,15 @@ static void signal_indices_match_descriptor_names(void **state)
     check_name(TFM_CAN_HEALTH_INDEX, HEALTH_MAX_STEP, "MaxStepTime");
     static const char *const timeout_names[TFM_CAN_RX_INPUT_COUNT] = {
         "TimeoutWheelSpeedFront", "TimeoutWheelSpeedRear", "TimeoutVehicleMotion",
-        "TimeoutAccel", "TimeoutWheelLoads", "TimeoutRoadTire"};
+        "TimeoutAccel", "TimeoutWheelLoads", "TimeoutRoadTire", "TimeoutRoadMuWheels"};
     for (uint32_t i = 0; i < TFM_CAN_RX_INPUT_COUNT; i++) {
         check_name(TFM_CAN_HEALTH_INDEX, HEALTH_TIMEOUT0 + (int32_t)i, timeout_names[i]);
         /* the timeout flag i belongs to supervision slot i = input message i */
         assert_int_equal(tfm_can_rx_inputs[i].frame_id, tfm_can_messages[i].frame_id);
     }
+    check_name(TFM_CAN_HEALTH_INDEX, HEALTH_MU_FALLBACK, "MuFallback");
+    assert_int_equal(TFM_CAN_ROAD_MU_WHEELS_INDEX, STIM_MU_WHEELS);
+    assert_int_equal(tfm_can_messages[TFM_CAN_ROAD_MU_WHEELS_INDEX].frame_id, 0x0C2u);
     check_name(TFM_CAN_HEALTH_INDEX + 1u, CALIB_STATUS, "TableStatus");
     check_name(TFM_CAN_HEALTH_INDEX + 1u, CALIB_ID, "TableId");
     check_name(TFM_CAN_HEALTH_INDEX + 1u, CALIB_CRC, "TableCrc");
@@ -244,6 +248,8 @@ static void input_scales_match_dbc_factors(void **state)
     assert_int_equal(K_YAW_Q16, k_of(find_sig(TFM_CAN_VEHICLE_MOTION_INDEX, "YawRate"), 16u, 0));
     assert_int_equal(K_STEER_Q16, k_of(find_sig(TFM_CAN_VEHICLE_MOTION_INDEX, "SteerAngle"), 16u, 0));
     assert_int_equal(K_MU_Q16, k_of(find_sig(TFM_CAN_ROAD_TIRE_INDEX, "MuRoad"), 16u, 0));
+    assert_int_equal(K_MU_WHEEL_Q16, k_of(find_sig(TFM_CAN_ROAD_MU_WHEELS_INDEX, "MuFL"), 16u, 0));
+    assert_int_equal(K_MU_WHEEL_Q16, k_of(find_sig(TFM_CAN_ROAD_MU_WHEELS_INDEX, "MuRR"), 16u, 0));
     assert_int_equal(K_VY_Q16, k_of(find_sig(TFM_CAN_ACCEL_INDEX, "LatSpeed"), 16u, 0));
     /* exact integer multipliers (used as raw x K, no shift) */
     assert_int_equal((int64_t)K_FZ_Q12 << 16, k_of(find_sig(TFM_CAN_WHEEL_LOADS_INDEX, "FzFL"), 12u, 1));
@@ -425,7 +431,9 @@ static void state_init_run_degraded_safe(void **state)
         assert_int_equal(tfm_can_signal_get(g.last[TFM_CAN_HEALTH_INDEX].data,
                                             &tfm_can_messages[TFM_CAN_HEALTH_INDEX].signals[HEALTH_TIMEOUT0 + (int32_t)i]), 1);
     }
-    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 1 + 6); /* front once, then all six */
+    /* the optional TFM_RoadMuWheels (never sent here) once at the start, the
+     * front, then all six */
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 1 + 1 + 6);
     /* Recovery: inputs return -> first frame only re-synchronises, the second is accepted -> Run */
     g.inputs_on = 0x3Fu;
     fx_run(&g, 30);
@@ -448,7 +456,7 @@ static void timeout_within_three_periods_then_safe_value(void **state)
     /* HOLD: the last good value is used while age <= 3 periods (30 ms) */
     while (g.app.cycle <= last + 30u) {
         fx_cycle(&g);
-        assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0u);
+        assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x40u); /* only the optional, never sent TFM_RoadMuWheels */
         if (g.ntx == TFM_APP_WHEEL_FRAMES) {
             forces_valid(&g, 0, 2);
         }
@@ -456,9 +464,9 @@ static void timeout_within_three_periods_then_safe_value(void **state)
     /* cycle last + 31: age 31 ms > 30 ms -> every input timed out */
     assert_int_equal(g.app.cycle, last + 31u);
     fx_cycle(&g);
-    assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x3Fu);
+    assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x7Fu);
     assert_int_equal(g.app.state, TFM_APP_STATE_SAFE);
-    assert_int_equal(g.app.rx.total.timeouts, 6);
+    assert_int_equal(g.app.rx.total.timeouts, 1 + 6); /* TFM_RoadMuWheels at the start, then the six */
     /* the next 10 ms frames (cycle 530, 3 periods + 1 cycle after the last input
      * was due at 500) carry the safe value: status 4, zero forces */
     fx_run_to_forces(&g);
@@ -481,7 +489,7 @@ static void quality_invalid_makes_that_wheel_safe(void **state)
     forces_safe(&g, 2);
     forces_valid(&g, 3, 2);
     assert_int_equal(g.app.state, TFM_APP_STATE_DEGRADED);
-    assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0u);
+    assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x40u); /* only the optional, never sent TFM_RoadMuWheels */
     g.v.qual_omega[1] = 2u; /* Degraded quality is usable */
     g.v.qual_omega[2] = 2u;
     fx_run(&g, 100);
@@ -489,6 +497,245 @@ static void quality_invalid_makes_that_wheel_safe(void **state)
         forces_valid(&g, w, 2);
     }
     assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
+}
+
+
+/* ---- per-wheel road friction (TFM_RoadMuWheels) ------------------------------------ */
+
+#define ALL_INPUTS 0x7Fu /* the six inputs + TFM_RoadMuWheels */
+
+/* mu_road_q16 of raw r at 0.002: round(r x 0.002 x 2^16) */
+static int32_t mu_wheel_q16(uint32_t raw)
+{
+    return (int32_t)(((uint64_t)raw * 131072u + 500u) / 1000u);
+}
+
+static void split_mu_values(fx_t *x)
+{
+    braking_values(x);
+    x->v.mu = 20u; /* MuRoad 0.20: the vehicle-wide (lowest) value */
+    x->v.mu_wheel[0] = 500u; /* FL 1.00 */
+    x->v.mu_wheel[1] = 100u; /* FR 0.20 */
+    x->v.mu_wheel[2] = 450u; /* RL 0.90 */
+    x->v.mu_wheel[3] = 150u; /* RR 0.30 */
+}
+
+static void check_mu(const fx_t *x, int32_t fl, int32_t fr, int32_t rl, int32_t rr)
+{
+    const tfm_est_input_t *in = tfm_app_inputs(&x->app);
+    assert_int_equal(in->wheel[0].mu_road_q16, fl);
+    assert_int_equal(in->wheel[1].mu_road_q16, fr);
+    assert_int_equal(in->wheel[2].mu_road_q16, rl);
+    assert_int_equal(in->wheel[3].mu_road_q16, rr);
+    for (uint32_t w = 0; w < 4; w++) {
+        assert_true((in->wheel[w].valid & (uint32_t)TFM_IN_MU_ROAD) != 0u);
+    }
+}
+
+static void mu_wheels_map_into_the_estimator_per_wheel(void **state)
+{
+    (void)state;
+    fx_init(&g);
+    split_mu_values(&g);
+    g.inputs_on = ALL_INPUTS;
+    fx_run(&g, 200);
+    fx_run_to_forces(&g);
+    check_mu(&g, 65536, 13107, 58982, 19661);
+    assert_int_equal(mu_wheel_q16(100u), 13107);
+    assert_int_equal(mu_wheel_q16(150u), 19661);
+    assert_int_equal(g.app.mu_fallback, 0);
+    assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
+    for (uint32_t w = 0; w < 4; w++) {
+        forces_valid(&g, w, 2);
+    }
+    /* the limits follow each wheel's friction: high side > low side */
+    assert_true(sig(&g, TFM_CAN_LIMITS_FL_INDEX, "FxMaxBrake") > 3 * sig(&g, TFM_CAN_LIMITS_FR_INDEX, "FxMaxBrake"));
+    assert_true(sig(&g, TFM_CAN_LIMITS_RL_INDEX, "FxMaxBrake") > 2 * sig(&g, TFM_CAN_LIMITS_RR_INDEX, "FxMaxBrake"));
+    fx_run(&g, 100); /* a health frame */
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "TimeoutRoadMuWheels"), 0);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "MuFallback"), 0);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "State"), 1);
+    /* the extremes of the range: 0 and 2.0 */
+    g.v.mu_wheel[0] = 0u;
+    g.v.mu_wheel[1] = 1000u;
+    fx_run(&g, 20);
+    check_mu(&g, 0, 131072, 58982, 19661);
+}
+
+static void mu_wheels_absent_falls_back_to_mu_road_without_degrading(void **state)
+{
+    (void)state;
+    fx_init(&g);
+    split_mu_values(&g); /* TFM_RoadMuWheels not sent (inputs_on = the six) */
+    fx_run(&g, 200);
+    fx_run_to_forces(&g);
+    const int32_t mu_road = 13107; /* 0.20 in Q16.16 (raw 20 x 0.01) */
+    check_mu(&g, mu_road, mu_road, mu_road, mu_road);
+    assert_int_equal(g.app.mu_fallback, 0x0F);
+    assert_int_equal(g.app.mu_degraded, 0);
+    assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
+    for (uint32_t w = 0; w < 4; w++) {
+        forces_valid(&g, w, 2);
+    }
+    fx_run(&g, 100);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "TimeoutRoadMuWheels"), 1);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "MuFallback"), 1);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "State"), 1);
+    /* neither source valid: the wheels output their safe value */
+    g.v.qual_mu = 0u;
+    fx_run(&g, 100);
+    fx_run_to_forces(&g);
+    for (uint32_t w = 0; w < 4; w++) {
+        forces_safe(&g, w);
+        assert_int_equal(tfm_app_inputs(&g.app)->wheel[w].valid & (uint32_t)TFM_IN_MU_ROAD, 0u);
+    }
+    assert_int_equal(g.app.mu_fallback, 0);
+}
+
+static void mu_wheel_quality_invalid_falls_back_for_that_wheel(void **state)
+{
+    (void)state;
+    fx_init(&g);
+    split_mu_values(&g);
+    g.inputs_on = ALL_INPUTS;
+    g.v.qual_mu_wheel[1] = 0u; /* FR Invalid */
+    g.v.qual_mu_wheel[3] = 1u; /* RR Init: not usable either */
+    g.v.qual_mu_wheel[2] = 2u; /* RL Degraded: usable */
+    fx_run(&g, 200);
+    fx_run_to_forces(&g);
+    check_mu(&g, 65536, 13107, 58982, 13107);
+    assert_int_equal(g.app.mu_fallback, 0x0A);
+    assert_int_equal(g.app.mu_degraded, 0x0A);
+    forces_valid(&g, 0, 2);
+    forces_valid(&g, 1, 3); /* Degraded: per-wheel source lost for this wheel */
+    forces_valid(&g, 2, 2);
+    forces_valid(&g, 3, 3);
+    assert_int_equal(sig(&g, TFM_CAN_DRIVE_LIMITS_INDEX, "Status"), 3);
+    assert_int_equal(g.app.state, TFM_APP_STATE_DEGRADED);
+    fx_run(&g, 100);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "TimeoutRoadMuWheels"), 0);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "MuFallback"), 1);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "State"), 2);
+    /* qualities back to Valid -> per-wheel values again, Run */
+    g.v.qual_mu_wheel[1] = 3u;
+    g.v.qual_mu_wheel[3] = 3u;
+    fx_run(&g, 20);
+    fx_run_to_forces(&g);
+    check_mu(&g, 65536, 13107, 58982, 19661);
+    assert_int_equal(g.app.mu_fallback, 0);
+    assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
+    for (uint32_t w = 0; w < 4; w++) {
+        forces_valid(&g, w, 2);
+    }
+}
+
+static void mu_wheels_timeout_falls_back_within_three_periods(void **state)
+{
+    (void)state;
+    fx_init(&g);
+    split_mu_values(&g);
+    g.v.mu = 45u; /* MuRoad 0.45 */
+    g.inputs_on = ALL_INPUTS;
+    fx_run(&g, 500); /* rounds at 0, 10, ..., 490 */
+    check_mu(&g, 65536, 13107, 58982, 19661);
+    g.inputs_on = 0x3Fu; /* TFM_RoadMuWheels stops; its last frame at cycle 490 */
+    const uint32_t last = 490u;
+    while (g.app.cycle <= last + 30u) { /* HOLD: the last good per-wheel values */
+        fx_cycle(&g);
+        assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0u);
+        check_mu(&g, 65536, 13107, 58982, 19661);
+    }
+    fx_cycle(&g); /* cycle last + 31: timed out -> MuRoad for every wheel */
+    assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x40u);
+    const int32_t mu_road = 29491; /* 0.45 x 2^16 = 29491.2 */
+    check_mu(&g, mu_road, mu_road, mu_road, mu_road);
+    assert_int_equal(g.app.mu_fallback, 0x0F);
+    assert_int_equal(g.app.mu_degraded, 0x0F);
+    assert_int_equal(g.app.state, TFM_APP_STATE_DEGRADED);
+    fx_run_to_forces(&g);
+    for (uint32_t w = 0; w < 4; w++) {
+        forces_valid(&g, w, 3); /* Degraded, not safe: the fallback is a valid friction */
+        assert_true(sig(&g, TFM_CAN_FORCES_FL_INDEX + w, "Fx") < -100);
+    }
+    fx_run(&g, 100);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "TimeoutRoadMuWheels"), 1);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "MuFallback"), 1);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "State"), 2);
+    assert_int_equal(g.app.rx.slots[TFM_CAN_ROAD_MU_WHEELS_INDEX].counters.timeouts, 1);
+    /* the message returns: the first frame re-synchronises, the second is
+     * committed -> per-wheel values, Run, Status Valid */
+    g.inputs_on = ALL_INPUTS;
+    fx_run(&g, 20);
+    fx_run_to_forces(&g);
+    check_mu(&g, 65536, 13107, 58982, 19661);
+    assert_int_equal(g.app.mu_fallback, 0);
+    assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
+    for (uint32_t w = 0; w < 4; w++) {
+        forces_valid(&g, w, 2);
+    }
+}
+
+static void mu_wheels_e2e_faults_refused_then_tripped(void **state)
+{
+    (void)state;
+    fx_init(&g);
+    split_mu_values(&g);
+    g.inputs_on = ALL_INPUTS;
+    fx_run(&g, 201); /* round at 200 processed */
+    check_mu(&g, 65536, 13107, 58982, 19661);
+    const uint32_t i = TFM_CAN_ROAD_MU_WHEELS_INDEX;
+    stim_values_t bad = g.v;
+    bad.mu_wheel[0] = 50u; /* 0.1: must never reach the estimator */
+    const uint32_t last = g.app.rx.slots[i].last_counter;
+    stim_t s = g.stim;
+    /* bad CRC */
+    s.counter[i] = (uint8_t)((last + 1u) & 0x0Fu);
+    tfm_can_frame_t f = stim_frame(&s, i, &bad);
+    f.data[0] ^= 0x80u;
+    assert_int_equal(tfm_app_receive(&g.app, &f), TFM_CAN_RX_REJECT_CRC);
+    /* the data id of another message (masquerade: TFM_RoadTire's protection) */
+    s.counter[i] = (uint8_t)((last + 1u) & 0x0Fu);
+    f = stim_frame(&s, i, &bad);
+    f.data[0] = tfm_can_e2e_crc(TFM_CAN_ROAD_TIRE_DATA_ID, f.data);
+    assert_int_equal(tfm_app_receive(&g.app, &f), TFM_CAN_RX_REJECT_CRC);
+    /* repeated counter */
+    s.counter[i] = (uint8_t)last;
+    f = stim_frame(&s, i, &bad);
+    assert_int_equal(tfm_app_receive(&g.app, &f), TFM_CAN_RX_REJECT_REPEATED);
+    /* tripped after 3 refusals (score 3): fallback to MuRoad at the next cycle */
+    assert_int_equal(g.app.rx.slots[i].tripped, 1);
+    fx_cycle(&g);
+    check_mu(&g, 13107, 13107, 13107, 13107);
+    assert_int_equal(g.app.mu_degraded, 0x0F);
+    /* out of range (raw 1001 > 2.0) with a good CRC and the next counter */
+    bad.mu_wheel[0] = 1001u;
+    s.counter[i] = (uint8_t)(g.app.rx.slots[i].last_counter + 1u) & 0x0Fu;
+    f = stim_frame(&s, i, &bad);
+    assert_int_equal(tfm_app_receive(&g.app, &f), TFM_CAN_RX_REJECT_RANGE);
+    /* wrong length */
+    f = stim_frame(&s, i, &g.v);
+    f.len = 7u;
+    assert_int_equal(tfm_app_receive(&g.app, &f), TFM_CAN_RX_REJECT_DLC);
+    assert_int_equal(g.app.rx.slots[i].counters.crc, 2);
+    assert_int_equal(g.app.rx.slots[i].counters.repeated, 1);
+    assert_int_equal(g.app.rx.slots[i].counters.range, 1);
+    assert_int_equal(g.app.rx.slots[i].counters.dlc, 1);
+    assert_int_equal(g.app.rx.total.crc, 2);
+    /* no refused frame was committed: the slot still holds the round of cycle 200 */
+    tfm_can_road_mu_wheels_t mw;
+    assert_int_equal(tfm_can_road_mu_wheels_unpack(&mw, g.app.rx.slots[i].data, 8u), 0);
+    assert_int_equal(mw.mu_fl, 500);
+    /* good frames untrip it (score back to 0) and the per-wheel values return */
+    g.stim.counter[i] = (uint8_t)((g.app.rx.slots[i].last_counter + 1u) & 0x0Fu);
+    fx_run(&g, 100);
+    fx_run_to_forces(&g);
+    assert_int_equal(g.app.rx.slots[i].tripped, 0);
+    check_mu(&g, 65536, 13107, 58982, 19661);
+    fx_run(&g, 100);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "CrcErrors"), 2);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "CounterErrors"), 1);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "RangeErrors"), 1);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "DlcErrors"), 1);
 }
 
 /* ---- refused frames -------------------------------------------------------------- */
@@ -531,7 +778,7 @@ static void bad_crc_and_counter_refused_and_counted(void **state)
     assert_memory_equal(g.app.rx.slots[0].data, good, 8);
     assert_true(omega0 > 0);
     fx_cycle(&g); /* cycle 201: three rejects tripped the front slot (score 3) */
-    assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x01u);
+    assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x41u); /* + the never sent TFM_RoadMuWheels */
     assert_int_equal(tfm_app_inputs(&g.app)->wheel[0].valid & TFM_IN_OMEGA, 0u);
     assert_int_equal(g.app.state, TFM_APP_STATE_DEGRADED);
     /* the stimulus continues from the resynchronised reference (last + 5);
@@ -629,6 +876,11 @@ int main(void)
         cmocka_unit_test(timeout_within_three_periods_then_safe_value),
         cmocka_unit_test(quality_invalid_makes_that_wheel_safe),
         cmocka_unit_test(bad_crc_and_counter_refused_and_counted),
+        cmocka_unit_test(mu_wheels_map_into_the_estimator_per_wheel),
+        cmocka_unit_test(mu_wheels_absent_falls_back_to_mu_road_without_degrading),
+        cmocka_unit_test(mu_wheel_quality_invalid_falls_back_for_that_wheel),
+        cmocka_unit_test(mu_wheels_timeout_falls_back_within_three_periods),
+        cmocka_unit_test(mu_wheels_e2e_faults_refused_then_tripped),
         cmocka_unit_test(health_content),
         cmocka_unit_test(init_refuses_null),
         cmocka_unit_test(deterministic),

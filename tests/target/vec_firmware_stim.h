@@ -2,8 +2,11 @@
  * @file vec_firmware_stim.h
  * @brief Deterministic input stimulus for the tirefm application (test code,
  *        integer only so that host and Cortex-M4 build the same frames):
- *        the six ESC -> TFM input messages built with the can/ codec and E2E
- *        protection, and a scripted braking manoeuvre.
+ *        the ESC -> TFM input messages built with the can/ codec and E2E
+ *        protection, and a scripted braking manoeuvre. The six always-sent
+ *        inputs are messages 0..STIM_MESSAGES-1; the optional per-wheel road
+ *        friction TFM_RoadMuWheels (index STIM_MU_WHEELS) is built too but not
+ *        part of the default rounds (the vector program does not send it).
  *
  * Used by tests/target/vec_firmware.c (host == M4) and
  * tests/firmware/test_tfm_app.c. Header-only (static functions) because the
@@ -11,7 +14,8 @@
  *
  * Values are DBC raw integers (see can/tirefm.dbc):
  *   omega 0.01 rad/s, vx 0.01 m/s, yaw 0.0001 rad/s, steer 0.0001 rad,
- *   accel 0.01 m/s^2, lateral speed 0.001 m/s, fz 5 N, mu 0.01, pressure 0.5 kPa; qualities 0..3.
+ *   accel 0.01 m/s^2, lateral speed 0.001 m/s, fz 5 N, mu 0.01, pressure 0.5 kPa,
+ *   per-wheel mu 0.002; qualities 0..3.
  */
 #ifndef VEC_FIRMWARE_STIM_H
 #define VEC_FIRMWARE_STIM_H
@@ -24,7 +28,9 @@
 #include "tfm_can_msgs.h"
 #include "tfm_can_rx.h"
 
-#define STIM_MESSAGES 6u /* = TFM_CAN_RX_INPUT_COUNT, DBC order */
+#define STIM_MESSAGES 6u /* the always-sent inputs, DBC order 0..5 */
+#define STIM_MU_WHEELS 6u /* TFM_RoadMuWheels (optional input) */
+#define STIM_ALL_MESSAGES 7u /* = TFM_CAN_RX_INPUT_COUNT */
 
 typedef struct {
     int16_t omega[4];     /* FL FR RL RR, 0.01 rad/s */
@@ -42,10 +48,12 @@ typedef struct {
     uint8_t mu;           /* 0.01 */
     uint16_t pressure[4]; /* 0.5 kPa */
     uint8_t qual_mu, qual_pressure;
+    uint16_t mu_wheel[4]; /* TFM_RoadMuWheels Mu{FL..RR}, 0.002 */
+    uint8_t qual_mu_wheel[4];
 } stim_values_t;
 
 typedef struct {
-    uint8_t counter[STIM_MESSAGES]; /* next alive counter per message */
+    uint8_t counter[STIM_ALL_MESSAGES]; /* next alive counter per message */
 } stim_t;
 
 static inline void stim_init(stim_t *s)
@@ -62,6 +70,8 @@ static inline void stim_default_values(stim_values_t *v)
         v->qual_omega[w] = 3u;
         v->fz[w] = (w < 2u) ? 800u : 640u; /* 4000 N front, 3200 N rear */
         v->pressure[w] = 460u;        /* 230 kPa */
+        v->mu_wheel[w] = 500u;        /* 1.0 */
+        v->qual_mu_wheel[w] = 3u;
     }
     v->vx = 2500;
     v->qual_motion = 3u;
@@ -76,7 +86,7 @@ static inline void stim_default_values(stim_values_t *v)
     v->qual_pressure = 3u;
 }
 
-/** The frame of input message `index` (0..5, DBC order) with the values and
+/** The frame of input message `index` (0..6, DBC order) with the values and
  *  the message's next alive counter, E2E protected. */
 static inline tfm_can_frame_t stim_frame(stim_t *s, uint32_t index, const stim_values_t *v)
 {
@@ -141,6 +151,20 @@ static inline tfm_can_frame_t stim_frame(stim_t *s, uint32_t index, const stim_v
         x.fz_rl = v->fz[2];
         x.fz_rr = v->fz[3];
         (void)tfm_can_wheel_loads_pack(f.data, &x, 8u);
+        break;
+    }
+    case STIM_MU_WHEELS: {
+        tfm_can_road_mu_wheels_t x;
+        (void)tfm_can_road_mu_wheels_init(&x);
+        x.qual_mu_fl = v->qual_mu_wheel[0];
+        x.qual_mu_fr = v->qual_mu_wheel[1];
+        x.qual_mu_rl = v->qual_mu_wheel[2];
+        x.qual_mu_rr = v->qual_mu_wheel[3];
+        x.mu_fl = v->mu_wheel[0];
+        x.mu_fr = v->mu_wheel[1];
+        x.mu_rl = v->mu_wheel[2];
+        x.mu_rr = v->mu_wheel[3];
+        (void)tfm_can_road_mu_wheels_pack(f.data, &x, 8u);
         break;
     }
     default: {
