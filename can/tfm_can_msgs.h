@@ -1339,7 +1339,7 @@ typedef struct {
     uint8_t lost_frames;
     /** Input frames refused for a wrong length. Raw 0..255, scale 1, offset 0, physical 0..255 (no unit); bits 40|8 Intel unsigned. */
     uint8_t dlc_errors;
-    /** Input messages that became timed out. Raw 0..255, scale 1, offset 0, physical 0..255 (no unit); bits 48|8 Intel unsigned. */
+    /** Input messages that became timed out (a message never received times out once, 3 periods after start: on a vehicle without the optional TFM_RoadMuWheels this counter starts at 1). Raw 0..255, scale 1, offset 0, physical 0..255 (no unit); bits 48|8 Intel unsigned. */
     uint8_t timeouts;
     /** Input frames refused because a signal was outside its DBC range. Raw 0..255, scale 1, offset 0, physical 0..255 (no unit); bits 56|8 Intel unsigned. */
     uint8_t range_errors;

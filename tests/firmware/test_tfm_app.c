@@ -796,7 +796,7 @@ static void bad_crc_and_counter_refused_and_counted(void **state)
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "CrcErrors"), 1);
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "CounterErrors"), 2);
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "DlcErrors"), 1);
-    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 0);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 1); /* the never sent TFM_RoadMuWheels, once */
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "RangeErrors"), 0);
     /* three accepted frames brought the score back to 0: untripped */
     assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
