@@ -97,6 +97,45 @@ static void wheel_loads_intel_12bit_frame(void **state)
     assert_memory_equal(&u, &m, sizeof m);
 }
 
+/* TFM_RoadMuWheels: Intel 10-bit signals crossing byte boundaries, computed
+ * by hand: byte1 = counter 9 | QualMuFL 3 << 4 | QualMuFR 2 << 6; MuFL 500
+ * (1.0) at bits 16..25, MuFR 100 (0.2) at 26..35, MuRL 450 (0.9) at 36..45,
+ * MuRR 1000 (2.0) at 46..55, QualMuRL 1 at 56, QualMuRR 0 at 58. */
+static void road_mu_wheels_intel_10bit_frame(void **state)
+{
+    (void)state;
+    tfm_can_road_mu_wheels_t m;
+    tfm_can_road_mu_wheels_init(&m);
+    m.alive_counter = 9;
+    m.qual_mu_fl = 3;
+    m.qual_mu_fr = 2;
+    m.qual_mu_rl = 1;
+    m.qual_mu_rr = 0;
+    m.mu_fl = 500;
+    m.mu_fr = 100;
+    m.mu_rl = 450;
+    m.mu_rr = 1000;
+    uint8_t f[8];
+    const uint8_t want[8] = { 0x00, 0xB9, 0xF4, 0x91, 0x21, 0x1C, 0xFA, 0x01 };
+    assert_int_equal(tfm_can_road_mu_wheels_pack(f, &m, 8), 8);
+    assert_memory_equal(f, want, 8);
+    tfm_can_road_mu_wheels_t u;
+    memset(&u, 0, sizeof u);
+    assert_int_equal(tfm_can_road_mu_wheels_unpack(&u, want, 8), 0);
+    assert_memory_equal(&u, &m, sizeof m);
+    /* physical values in 10^-3: 0.002 per raw step, range [0, 2] */
+    assert_int_equal(tfm_can_road_mu_wheels_mu_fl_decode(500), 1000);
+    assert_int_equal(tfm_can_road_mu_wheels_mu_rr_decode(1000), 2000);
+    assert_int_equal(tfm_can_road_mu_wheels_mu_fr_encode(200), 100);
+    assert_int_equal(tfm_can_road_mu_wheels_mu_fr_encode(201), 101); /* 100.5 rounds away from zero */
+    assert_int_equal(tfm_can_road_mu_wheels_mu_fr_encode(199), 100); /* 99.5 rounds away from zero */
+    assert_int_equal(tfm_can_road_mu_wheels_mu_rl_encode(2500), 1000); /* saturates at 2.0 */
+    assert_int_equal(tfm_can_road_mu_wheels_mu_rl_encode(-5), 0);
+    assert_int_equal(tfm_can_road_mu_wheels_mu_rl_is_in_range(1000), 1);
+    assert_int_equal(tfm_can_road_mu_wheels_mu_rl_is_in_range(1001), 0);
+    assert_int_equal(tfm_can_message_range_errors(&tfm_can_messages[TFM_CAN_ROAD_MU_WHEELS_INDEX], want), 0u);
+}
+
 /* Intel signed 14- and 12-bit signals crossing byte boundaries. */
 static void forces_intel_signed_frame(void **state)
 {
@@ -370,6 +409,7 @@ int main(void)
         cmocka_unit_test(vehicle_motion_motorola_frame),
         cmocka_unit_test(accel_motorola_12bit_frame),
         cmocka_unit_test(wheel_loads_intel_12bit_frame),
+        cmocka_unit_test(road_mu_wheels_intel_10bit_frame),
         cmocka_unit_test(forces_intel_signed_frame),
         cmocka_unit_test(drive_limits_intel_frame),
         cmocka_unit_test(health_calib_32bit_frame),

@@ -94,6 +94,16 @@ typedef struct {
     S(road_tire, pressure_fr, uint16_t, 6) \
     S(road_tire, pressure_rl, uint16_t, 7) \
     S(road_tire, pressure_rr, uint16_t, 8) \
+    S(road_mu_wheels, crc8, uint8_t, 0) \
+    S(road_mu_wheels, alive_counter, uint8_t, 1) \
+    S(road_mu_wheels, qual_mu_fl, uint8_t, 2) \
+    S(road_mu_wheels, qual_mu_fr, uint8_t, 3) \
+    S(road_mu_wheels, mu_fl, uint16_t, 4) \
+    S(road_mu_wheels, mu_fr, uint16_t, 5) \
+    S(road_mu_wheels, mu_rl, uint16_t, 6) \
+    S(road_mu_wheels, mu_rr, uint16_t, 7) \
+    S(road_mu_wheels, qual_mu_rl, uint8_t, 8) \
+    S(road_mu_wheels, qual_mu_rr, uint8_t, 9) \
     S(forces_fl, crc8, uint8_t, 0) \
     S(forces_fl, alive_counter, uint8_t, 1) \
     S(forces_fl, status, uint8_t, 2) \
@@ -173,6 +183,8 @@ typedef struct {
     S(health, timeout_accel, uint8_t, 9) \
     S(health, timeout_wheel_loads, uint8_t, 10) \
     S(health, timeout_road_tire, uint8_t, 11) \
+    S(health, timeout_road_mu_wheels, uint8_t, 12) \
+    S(health, mu_fallback, uint8_t, 13) \
     S(health_calib, crc8, uint8_t, 0) \
     S(health_calib, alive_counter, uint8_t, 1) \
     S(health_calib, table_status, uint8_t, 2) \
@@ -221,7 +233,7 @@ static void check_in_range_raw(const sig_case_t *c, int64_t raw)
 static void test_every_signal(void **state)
 {
     (void)state;
-    assert_int_equal(SIG_CASE_COUNT, 136);
+    assert_int_equal(SIG_CASE_COUNT, 148); /* 136 + TFM_RoadMuWheels (10) + 2 TFM_Health flags */
     for (size_t i = 0; i < SIG_CASE_COUNT; i++) {
         const sig_case_t *c = &sig_cases[i];
         const tfm_can_signal_t *s = c->sig;

@@ -69,6 +69,117 @@ static tfm_can_frame_t next(fx_t *x)
     return make_loads(x->counter++);
 }
 
+
+/* The supervision table is written out by hand (no token-pasting macro,
+ * MISRA 20.10): every field of every entry against the generated descriptors. */
+static void input_table_matches_descriptors(void **state)
+{
+    (void)state;
+    assert_int_equal(TFM_CAN_RX_INPUT_COUNT, 7);
+    uint32_t inputs = 0;
+    for (uint32_t i = 0; i < TFM_CAN_MESSAGE_COUNT; i++) {
+        inputs += (uint32_t)(tfm_can_messages[i].is_input != 0);
+    }
+    assert_int_equal(inputs, TFM_CAN_RX_INPUT_COUNT);
+    for (uint32_t i = 0; i < TFM_CAN_RX_INPUT_COUNT; i++) {
+        const tfm_can_rx_entry_t *e = &tfm_can_rx_inputs[i];
+        const tfm_can_message_t *m = &tfm_can_messages[i];
+        assert_int_equal(m->is_input, 1);
+        assert_ptr_equal(e->desc, m);
+        assert_int_equal(e->frame_id, m->frame_id);
+        assert_int_equal(e->length, m->length);
+        assert_int_equal(e->data_id, m->data_id);
+        assert_int_equal(e->period_ms, m->cycle_time_ms);
+        assert_int_equal(e->counter_bits, 4);
+        assert_int_equal(e->max_counter_delta, 2);
+        assert_int_equal(e->check_crc, 1);
+        assert_int_equal(e->timeout_periods, 3);
+        assert_int_equal(e->score_trip, 3);
+        assert_int_equal(e->score_max, 6);
+        assert_int_equal(e->reserved, 0);
+    }
+    assert_int_equal(tfm_can_rx_inputs[TFM_CAN_ROAD_MU_WHEELS_INDEX].frame_id, 0x0C2u);
+    assert_int_equal(tfm_can_rx_inputs[TFM_CAN_ROAD_MU_WHEELS_INDEX].data_id, 0x10C2u);
+}
+
+/* TFM_RoadMuWheels through the supervision: accepted, each E2E fault refused,
+ * the value of a refused frame never committed, timeout after 3 periods. */
+static tfm_can_frame_t make_mu_wheels(uint8_t counter, uint16_t mu_fl)
+{
+    tfm_can_road_mu_wheels_t m;
+    tfm_can_road_mu_wheels_init(&m);
+    m.qual_mu_fl = m.qual_mu_fr = m.qual_mu_rl = m.qual_mu_rr = 3;
+    m.mu_fl = mu_fl;
+    m.mu_fr = 100;
+    m.mu_rl = 500;
+    m.mu_rr = 100;
+    tfm_can_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = TFM_CAN_ROAD_MU_WHEELS_FRAME_ID;
+    f.len = 8;
+    assert_int_equal(tfm_can_road_mu_wheels_pack(f.data, &m, 8), 8);
+    tfm_can_e2e_protect(f.data, TFM_CAN_ROAD_MU_WHEELS_DATA_ID, (uint8_t)(counter & 0x0Fu));
+    return f;
+}
+
+static void mu_wheels_supervised(void **state)
+{
+    (void)state;
+    const uint32_t i = TFM_CAN_ROAD_MU_WHEELS_INDEX;
+    tfm_can_rx_t rx;
+    assert_int_equal(tfm_can_rx_init(&rx, tfm_can_rx_inputs, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    tfm_can_frame_t f = make_mu_wheels(0, 500);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, T0), TFM_CAN_RX_SYNC);
+    f = make_mu_wheels(1, 500);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, T0 + PERIOD_US), TFM_CAN_RX_ACCEPTED);
+    tfm_can_rx_tick(&rx, T0 + PERIOD_US);
+    assert_int_equal(tfm_can_rx_status(&rx, i), TFM_CAN_RX_OK);
+    uint8_t good[8];
+    memcpy(good, f.data, 8);
+    /* CRC: one payload bit flipped */
+    f = make_mu_wheels(2, 50);
+    f.data[3] ^= 0x10u;
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, T0 + 2 * PERIOD_US), TFM_CAN_RX_REJECT_CRC);
+    /* protected with another message's data id */
+    f = make_mu_wheels(2, 50);
+    f.data[0] = tfm_can_e2e_crc(TFM_CAN_ROAD_TIRE_DATA_ID, f.data);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, T0 + 2 * PERIOD_US), TFM_CAN_RX_REJECT_CRC);
+    /* repeated and jumped counters */
+    f = make_mu_wheels(1, 50);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, T0 + 2 * PERIOD_US), TFM_CAN_RX_REJECT_REPEATED);
+    f = make_mu_wheels(5, 50);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, T0 + 2 * PERIOD_US), TFM_CAN_RX_REJECT_JUMP);
+    /* out of range: MuFL raw 1001 (2.002 > 2) with a good CRC */
+    f = make_mu_wheels(6, 1001);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, T0 + 2 * PERIOD_US), TFM_CAN_RX_REJECT_RANGE);
+    /* the limit itself (raw 1000 = 2.0) is accepted */
+    f = make_mu_wheels(7, 1000);
+    assert_int_equal(tfm_can_message_range_errors(&tfm_can_messages[TFM_CAN_ROAD_MU_WHEELS_INDEX], f.data), 0);
+    assert_memory_equal(rx.slots[i].data, good, 8);
+    assert_int_equal(rx.slots[i].counters.crc, 2);
+    assert_int_equal(rx.slots[i].counters.repeated, 1);
+    assert_int_equal(rx.slots[i].counters.jumped, 1);
+    assert_int_equal(rx.slots[i].counters.range, 1);
+    assert_int_equal(rx.slots[i].tripped, 1);
+    tfm_can_rx_tick(&rx, T0 + 2 * PERIOD_US);
+    assert_int_equal(tfm_can_rx_status(&rx, i), TFM_CAN_RX_INVALID);
+    assert_int_equal(tfm_can_rx_invalid_mask(&rx) & (1u << i), 1u << i);
+    /* no frame after the last commit: timeout strictly after 3 periods */
+    tfm_can_rx_t rx2;
+    assert_int_equal(tfm_can_rx_init(&rx2, tfm_can_rx_inputs, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    f = make_mu_wheels(0, 500);
+    (void)tfm_can_rx_frame(&rx2, &f, T0);
+    f = make_mu_wheels(1, 500);
+    assert_int_equal(tfm_can_rx_frame(&rx2, &f, T0 + PERIOD_US), TFM_CAN_RX_ACCEPTED);
+    tfm_can_rx_tick(&rx2, T0 + PERIOD_US);
+    assert_int_equal(tfm_can_rx_status(&rx2, i), TFM_CAN_RX_OK);
+    tfm_can_rx_tick(&rx2, T0 + PERIOD_US + TIMEOUT_US);
+    assert_int_equal(tfm_can_rx_status(&rx2, i), TFM_CAN_RX_HOLD);
+    tfm_can_rx_tick(&rx2, T0 + PERIOD_US + TIMEOUT_US + 1u);
+    assert_int_equal(tfm_can_rx_status(&rx2, i), TFM_CAN_RX_INVALID);
+    assert_int_equal(rx2.slots[i].counters.timeouts, 1);
+}
+
 static void accepts_valid_frame(void **state)
 {
     (void)state;
@@ -102,7 +213,7 @@ static void first_frame_only_synchronises(void **state)
     assert_int_equal(tfm_can_rx_frame(&rx, &f, T0 + PERIOD_US), TFM_CAN_RX_ACCEPTED);
     tfm_can_rx_tick(&rx, T0 + PERIOD_US);
     assert_int_equal(tfm_can_rx_status(&rx, LOADS_IDX), TFM_CAN_RX_OK);
-    assert_int_equal(tfm_can_rx_invalid_mask(&rx), 0x3Fu & ~(1u << LOADS_IDX));
+    assert_int_equal(tfm_can_rx_invalid_mask(&rx), 0x7Fu & ~(1u << LOADS_IDX));
 }
 
 /* ---- one field changed per test ---- */
@@ -392,10 +503,10 @@ static void never_received_times_out_once(void **state)
     tfm_can_rx_tick(&rx, T0 + TIMEOUT_US);
     assert_int_equal(rx.total.timeouts, 0);
     tfm_can_rx_tick(&rx, T0 + TIMEOUT_US + 1u);
-    assert_int_equal(rx.total.timeouts, 6);
+    assert_int_equal(rx.total.timeouts, 7);
     tfm_can_rx_tick(&rx, T0 + 10 * TIMEOUT_US);
-    assert_int_equal(rx.total.timeouts, 6);
-    assert_int_equal(tfm_can_rx_invalid_mask(&rx), 0x3Fu);
+    assert_int_equal(rx.total.timeouts, 7);
+    assert_int_equal(tfm_can_rx_invalid_mask(&rx), 0x7Fu);
 }
 
 /* ---- hysteresis: +1 per bad frame, -1 per good, trip at 3, untrip at 0 ---- */
@@ -511,6 +622,8 @@ static void no_counter_no_crc_entry(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(input_table_matches_descriptors),
+        cmocka_unit_test(mu_wheels_supervised),
         cmocka_unit_test(accepts_valid_frame),
         cmocka_unit_test(first_frame_only_synchronises),
         cmocka_unit_test(rejects_bad_crc),
