@@ -54,7 +54,7 @@ warnings.filterwarnings("ignore")
 import canmatrix.formats
 from decimal import Decimal
 db = list(canmatrix.formats.loadp(sys.argv[1]).values())[0]
-assert len(db.frames) == 18, len(db.frames)
+assert len(db.frames) == 19, len(db.frames)
 ours = [json.loads(l) for l in open(sys.argv[3])]
 lines = [l.split() for l in open(sys.argv[2]) if l.strip() and not l.lstrip().startswith("#")]
 assert len(lines) == len(ours)
@@ -70,7 +70,7 @@ for o, parts in zip(ours, lines):
         phys = dec[name].raw_value * Decimal(str(dec[name].signal.factor)) + Decimal(str(dec[name].signal.offset))
         assert Decimal(str(v)) == phys, (o["name"], name, v, phys)
         n += 1
-assert n > 40, n
+assert n > 60, n
 print("canmatrix agrees on", n, "signal values", file=sys.stderr)
 PY
     then ok "canmatrix reads the DBC and decodes identically ($(tail -1 "$tmp/cm.err"))"; else bad "canmatrix cross-check: $(tail -3 "$tmp/cm.err")"; fi
