@@ -4,7 +4,7 @@
     tests/integration/gen_inputs.py DBC OUT_DIR
 
 Writes (committed copies live in tests/integration/data/):
-  drive.log    candump log (interface vcan0, time from 0) of the six input
+  drive.log    candump log (interface vcan0, time from 0) of the seven input
                messages of can/tirefm.dbc, every 10 ms each, message i at
                offset i ms, 5.0 s:
                  0.0-1.0 s  cruise 25 m/s, straight
@@ -12,6 +12,8 @@ Writes (committed copies live in tests/integration/data/):
                             -3 %..-13 % (120 ms), rear -2 %..-7 % (90 ms),
                             400 N load transfer, gentle steering
                  2.0 s      road friction estimate 1.00 -> 0.50
+                 1.5-2.5 s  split-mu in TFM_RoadMuWheels: right wheels at
+                            0.4 x the left (MuRoad stays the left value)
                  3.0-3.6 s  every input stops (600 ms: timeout -> SafeState;
                             long enough to exceed 3 periods even when a slow
                             emulated guest skips most 1 ms deadlines)
@@ -115,7 +117,7 @@ def tri(t, period, amp):
 
 
 ORDER = ['TFM_WheelSpeedFront', 'TFM_WheelSpeedRear', 'TFM_VehicleMotion', 'TFM_Accel',
-         'TFM_WheelLoads', 'TFM_RoadTire']
+         'TFM_WheelLoads', 'TFM_RoadTire', 'TFM_RoadMuWheels']
 RADIUS = 0.306
 
 
@@ -134,6 +136,7 @@ def state(t):
     steer = tri(t, 0.8, 0.02) - 0.01 if t < 3.6 else 0.04
     yaw = vx * steer / 2.7
     mu = 1.0 if t < 2.0 else 0.5
+    mu_right = 0.4 * mu if 1.5 <= t < 2.5 else mu
     om_f = vx * (1.0 + kf) / RADIUS
     om_r = vx * (1.0 + kr) / RADIUS
     return {
@@ -148,6 +151,8 @@ def state(t):
                            'FzRR': 3200 - transfer},
         'TFM_RoadTire': {'QualMu': 3, 'QualPressure': 3, 'MuRoad': mu, 'PressureFL': 230,
                          'PressureFR': 230, 'PressureRL': 220, 'PressureRR': 220},
+        'TFM_RoadMuWheels': {'QualMuFL': 3, 'QualMuFR': 3, 'QualMuRL': 3, 'QualMuRR': 3,
+                             'MuFL': mu, 'MuFR': mu_right, 'MuRL': mu, 'MuRR': mu_right},
     }
 
 
