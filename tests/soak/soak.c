@@ -11,7 +11,8 @@
  * Stimulus: a random but smooth driving trajectory (segments of 0.1..3 s:
  * speed -3..45 m/s, per-wheel slip ratio up to a locked wheel, steer, lateral
  * speed, road friction 0..1.5, wheel loads with load transfer, pressures),
- * encoded into the six input messages with the can/ codec + E2E by
+ * encoded into the six always-sent input messages (not the optional
+ * per-wheel TFM_RoadMuWheels: the MuRoad fallback path) with the can/ codec + E2E by
  * host_sim/hs_can_io.h hs_can_encode_input (message i in cycles with
  * cycle % 10 == i, as on the bus), fed with tfm_app_receive before each
  * tfm_app_cycle.
@@ -790,7 +791,12 @@ static int soak_run(const soak_config_t *cfg, soak_result_t *res)
     res->counted[K_JUMP] = rx->total.jumped;
     res->counted[K_DLC] = rx->total.dlc;
     res->counted[K_RANGE] = rx->total.range;
-    res->counted[K_TIMEOUT] = rx->total.timeouts;
+    /* the optional TFM_RoadMuWheels is not sent by the soak (its wheels use the
+     * vehicle-wide MuRoad fallback throughout): its slot times out exactly
+     * once, 3 periods after start, and is not an injected fault */
+    const uint16_t optional_timeouts = rx->slots[TFM_CAN_ROAD_MU_WHEELS_INDEX].counters.timeouts;
+    SOAK_EXPECT(&s, optional_timeouts == 1u, "the never-sent TFM_RoadMuWheels did not time out exactly once");
+    res->counted[K_TIMEOUT] = (uint32_t)rx->total.timeouts - optional_timeouts;
     res->counted[K_FOREIGN] = rx->ignored;
     for (int k = 0; k < K_COUNT; k++) {
         if (res->injected[k] >= 0xFFFFu) {

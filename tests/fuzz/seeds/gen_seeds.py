@@ -10,7 +10,7 @@ OUT = sys.argv[1] if len(sys.argv) > 1 else '/tmp/seeds'
 def put(t, name, data):
     d = os.path.join(OUT, t); os.makedirs(d, exist_ok=True)
     open(os.path.join(d, name), 'wb').write(data)
-IDS = [0x0A0,0x0A1,0x0B0,0x0B1,0x0C0,0x0C1,0x200,0x201,0x202,0x203,0x210,0x211,0x212,0x213,0x220,0x300,0x301,0x302]
+IDS = [0x0A0,0x0A1,0x0B0,0x0B1,0x0C0,0x0C1,0x0C2,0x200,0x201,0x202,0x203,0x210,0x211,0x212,0x213,0x220,0x300,0x301,0x302]
 def frames(path):
     out = []
     for line in open(path):
@@ -34,7 +34,7 @@ def rx_seed(fr, mode=0):
     b = bytearray([mode]) + struct.pack('<I', fr[0][0] if fr else 0)
     t = fr[0][0]
     for ts, i, d in fr:
-        if i not in IDS[:6]: continue
+        if i not in IDS[:7]: continue
         dt = ts - t
         while dt > 0:
             step = min(dt, 65535); b += bytes([0]) + struct.pack('<H', step); dt -= step
