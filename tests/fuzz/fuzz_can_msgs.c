@@ -41,32 +41,14 @@
         FUZZ_CHECK(tfm_can_##name##_unpack(NULL, d, n) == TFM_CAN_ERR_ARG);          \
     }
 
-ROUNDTRIP(wheel_speed_front)
-ROUNDTRIP(wheel_speed_rear)
-ROUNDTRIP(vehicle_motion)
-ROUNDTRIP(accel)
-ROUNDTRIP(wheel_loads)
-ROUNDTRIP(road_tire)
-ROUNDTRIP(forces_fl)
-ROUNDTRIP(forces_fr)
-ROUNDTRIP(forces_rl)
-ROUNDTRIP(forces_rr)
-ROUNDTRIP(limits_fl)
-ROUNDTRIP(limits_fr)
-ROUNDTRIP(limits_rl)
-ROUNDTRIP(limits_rr)
-ROUNDTRIP(drive_limits)
-ROUNDTRIP(health)
-ROUNDTRIP(health_calib)
-ROUNDTRIP(health_faults)
+/* one round-trip function per message of the generated list (DBC order =
+ * tfm_can_messages[] order), so a message added to the DBC is fuzzed too */
+#define RT_DEFINE(msg, MSG) ROUNDTRIP(msg)
+TFM_CAN_MESSAGE_LIST(RT_DEFINE)
 
 typedef void (*rt_fn)(const uint8_t *d, size_t n);
-/* DBC order = tfm_can_messages[] order */
-static const rt_fn k_rt[TFM_CAN_MESSAGE_COUNT] = {
-    rt_wheel_speed_front, rt_wheel_speed_rear, rt_vehicle_motion, rt_accel,
-    rt_wheel_loads, rt_road_tire, rt_forces_fl, rt_forces_fr, rt_forces_rl,
-    rt_forces_rr, rt_limits_fl, rt_limits_fr, rt_limits_rl, rt_limits_rr,
-    rt_drive_limits, rt_health, rt_health_calib, rt_health_faults};
+#define RT_ENTRY(msg, MSG) rt_##msg,
+static const rt_fn k_rt[TFM_CAN_MESSAGE_COUNT] = {TFM_CAN_MESSAGE_LIST(RT_ENTRY)};
 
 static void generic(const tfm_can_message_t *msg, const uint8_t *d)
 {
