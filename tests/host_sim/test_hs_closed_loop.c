@@ -51,6 +51,8 @@ static hs_scenario_t straight(double kph, double mu)
     return sc;
 }
 
+static int g_vehicle_mu_only; /* 1: do not send TFM_RoadMuWheels */
+
 static void run(const hs_scenario_t *sc, int model, int with_ecu, int locked, hs_sim_result_t *r)
 {
     hs_vehicle_params_t veh;
@@ -66,6 +68,7 @@ static void run(const hs_scenario_t *sc, int model, int with_ecu, int locked, hs
         o.ecu.ctx = &ecu;
         o.ecu.exchange = hs_ecu_exchange;
     }
+    o.vehicle_mu_only = g_vehicle_mu_only;
     if (locked) {
         o.force_controller = HS_CTRL_NONE;
         o.brake_bar_override = 250.0;
@@ -114,12 +117,51 @@ static void without_the_module_the_abs_falls_back_and_still_stops(void **state)
     assert_int_equal(r.estimate_samples, 0);
 }
 
+/* Split-mu (left 1.0, right 0.2): with each wheel's friction on the bus
+ * (TFM_RoadMuWheels) the high side brakes to its own peak-slip target, so
+ * the stop is much shorter than with the vehicle-wide lowest MuRoad alone
+ * (the fallback), with no wheel locked; the fallback run is bit-identical in
+ * the estimator inputs to the bus before the per-wheel message existed. */
+static void split_mu_per_wheel_friction_shortens_the_stop(void **state)
+{
+    (void)state;
+    hs_scenario_t sc = straight(80.0, 1.0);
+    sc.mu_right = 0.2;
+    sc.duration_s = 12.0; /* the vehicle-wide run needs about 9 s */
+    hs_sim_result_t per_wheel, vehicle;
+    g_vehicle_mu_only = 0;
+    run(&sc, -1, 1, 0, &per_wheel);
+    const tfm_est_input_t *in = tfm_app_inputs(&ecu.app);
+    /* the ECU used each side's own friction (0.002 steps: 1.0 and 0.2) */
+    assert_int_equal(in->wheel[0].mu_road_q16, 65536);
+    assert_int_equal(in->wheel[1].mu_road_q16, 13107);
+    assert_int_equal(in->wheel[2].mu_road_q16, 65536);
+    assert_int_equal(in->wheel[3].mu_road_q16, 13107);
+    assert_int_equal(ecu.app.mu_fallback, 0);
+    g_vehicle_mu_only = 1;
+    run(&sc, -1, 1, 0, &vehicle);
+    g_vehicle_mu_only = 0;
+    in = tfm_app_inputs(&ecu.app);
+    for (int w = 0; w < 4; w++) {
+        assert_int_equal(in->wheel[w].mu_road_q16, 13107); /* MuRoad 0.20 everywhere */
+    }
+    assert_int_equal(ecu.app.mu_fallback, 0x0F);
+    print_message("split-mu 80 km/h: per-wheel %.2f m, vehicle-wide %.2f m, bound %.2f m, lock %.3f s, yaw dev %.3f rad/s\n",
+                  per_wheel.stop_distance_m, vehicle.stop_distance_m, per_wheel.mu_g_bound_m,
+                  per_wheel.max_lock_time_s, per_wheel.yaw_rate_dev_moving_max_rps);
+    assert_true(per_wheel.stop_distance_m > 0.0 && vehicle.stop_distance_m > 0.0);
+    assert_true(per_wheel.stop_distance_m < 0.8 * vehicle.stop_distance_m);
+    assert_true(per_wheel.max_lock_time_s <= 0.150);
+    assert_true(vehicle.max_lock_time_s <= 0.150);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(abs_beats_locked_wheels_and_stays_near_the_bound),
         cmocka_unit_test(estimates_track_the_truth_tire),
         cmocka_unit_test(without_the_module_the_abs_falls_back_and_still_stops),
+        cmocka_unit_test(split_mu_per_wheel_friction_shortens_the_stop),
     };
     return cmocka_run_group_tests_name("hs_closed_loop", tests, setup, teardown);
 }
