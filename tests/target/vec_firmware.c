@@ -5,15 +5,18 @@
  *        loopback CAN driver; the digest of every output frame must be
  *        identical on every target (scripts/run_target_tests.sh).
  *
- * Inputs (tests/target/vec_firmware_stim.h, can/ codec + E2E): the six ESC
+ * Inputs (tests/target/vec_firmware_stim.h, can/ codec + E2E): the seven ESC
  * messages every 10 ms, staggered (message i at cycle % 10 == i), values of
- * stim_manoeuvre() (cruise, braking with ABS-like slip cycling, mu step).
+ * stim_manoeuvre() (cruise, braking with ABS-like slip cycling, mu step,
+ * split-mu in the per-wheel TFM_RoadMuWheels 1000..1999).
  * Faults injected (cycle: what -> expected supervision result):
  *    700  VehicleMotion with a flipped CRC bit      -> REJECT_CRC
  *    900  WheelLoads sent twice (same counter)      -> REJECT_REPEATED
  *   1100  RoadTire counter +4                       -> REJECT_JUMP
  *   1300  WheelSpeedRear with DLC 6                 -> REJECT_DLC
  *   1600..1699 WheelSpeedFront stops                -> timeout, FL/FR SafeValue, Degraded
+ *   1800..1899 RoadMuWheels stops                   -> timeout, MuRoad fallback, Status
+ *                                                      Degraded on every wheel, Degraded
  *   2000  WheelSpeedFront OmegaFL = 320 rad/s       -> REJECT_RANGE
  *   2200..2299 QualRL = Invalid                     -> RL SafeValue, Degraded
  *   2600..2749 Accel (lateral speed) stops          -> every wheel SafeValue, SafeState
@@ -134,8 +137,11 @@ static void stimulate(tfm_loopback_can_t *bus, stim_t *stim, uint32_t c)
         v.qual_omega[2] = 0u;
     }
     const uint32_t i = c % 10u;
-    if (i >= STIM_MESSAGES) {
+    if (i >= STIM_ALL_MESSAGES) {
         return;
+    }
+    if ((i == STIM_MU_WHEELS) && (c >= 1800u) && (c < 1900u)) {
+        return; /* per-wheel road friction stopped */
     }
     if ((i == 0u) && (c >= 1600u) && (c < 1700u)) {
         return; /* front wheel speeds stopped */
@@ -256,7 +262,7 @@ int main(void)
         if (have_health != 0u) {
             {
                 const tfm_can_frame_t *h = &health;
-                printf("  health state %ld timeouts %ld%ld%ld%ld%ld%ld | FL estimator status bits %ld | in-flight digest %08lX\n",
+                printf("  health state %ld timeouts %ld%ld%ld%ld%ld%ld%ld mu fallback %ld | FL estimator status bits %ld | in-flight digest %08lX\n",
                        (long)get_signal(h, TFM_CAN_HEALTH_INDEX, "State"),
                        (long)get_signal(h, TFM_CAN_HEALTH_INDEX, "TimeoutWheelSpeedFront"),
                        (long)get_signal(h, TFM_CAN_HEALTH_INDEX, "TimeoutWheelSpeedRear"),
@@ -264,6 +270,8 @@ int main(void)
                        (long)get_signal(h, TFM_CAN_HEALTH_INDEX, "TimeoutAccel"),
                        (long)get_signal(h, TFM_CAN_HEALTH_INDEX, "TimeoutWheelLoads"),
                        (long)get_signal(h, TFM_CAN_HEALTH_INDEX, "TimeoutRoadTire"),
+                       (long)get_signal(h, TFM_CAN_HEALTH_INDEX, "TimeoutRoadMuWheels"),
+                       (long)get_signal(h, TFM_CAN_HEALTH_INDEX, "MuFallback"),
                        (long)app.out.wheel[0].status, (unsigned long)tfm_crc32_final(reg));
             }
         }
@@ -278,8 +286,16 @@ int main(void)
         if (c == 400u || c == 1500u || c == 2999u) {
             check(app.state == TFM_APP_STATE_RUN, "state Run", c);
         }
-        if (c == 1690u || c == 2250u) {
+        if (c == 1690u || c == 2250u || c == 1850u) {
             check(app.state == TFM_APP_STATE_DEGRADED, "state Degraded", c);
+        }
+        if (c == 1500u) { /* split-mu from the per-wheel message */
+            check(app.in.wheel[0].mu_road_q16 == 65536 && app.in.wheel[1].mu_road_q16 == 26214 &&
+                  app.mu_fallback == 0u, "per-wheel friction (1.0 / 0.4)", c);
+        }
+        if (c == 1850u) { /* its timeout: MuRoad 0.45 for every wheel */
+            check(app.in.wheel[0].mu_road_q16 == 29491 && app.in.wheel[1].mu_road_q16 == 29491 &&
+                  app.mu_fallback == 0x0Fu && app.mu_degraded == 0x0Fu, "MuRoad fallback", c);
         }
         if (c == 2700u) {
             check(app.state == TFM_APP_STATE_SAFE, "state SafeState", c);
@@ -299,7 +315,7 @@ int main(void)
     check(rx_results[TFM_CAN_RX_REJECT_JUMP] == 1u, "one counter jump", CYCLES);
     check(rx_results[TFM_CAN_RX_REJECT_DLC] == 1u, "one DLC reject", CYCLES);
     check(rx_results[TFM_CAN_RX_REJECT_RANGE] == 1u, "one range reject", CYCLES);
-    check(t->timeouts == 2u, "two timeouts (front speeds, accel)", CYCLES);
+    check(t->timeouts == 3u, "three timeouts (front speeds, road mu wheels, accel)", CYCLES);
     printf("tx:");
     for (uint32_t i = TFM_CAN_FORCES_FL_INDEX; i < TFM_CAN_MESSAGE_COUNT; i++) {
         printf(" %03lX:%lu", (unsigned long)tfm_can_messages[i].frame_id, (unsigned long)tx_count[i]);

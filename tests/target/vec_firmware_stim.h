@@ -202,6 +202,7 @@ static inline int32_t stim_triangle(uint32_t t, uint32_t period, int32_t amp)
  *              load transfer 600 N to the front, a gentle steer ramp/triangle
  *              (+-0.01 rad, 800 ms) with the matching yaw rate v delta / L
  *   1500..     road friction estimate drops from 1.00 to 0.45 (mu step)
+ *   1000..1999 per-wheel friction (TFM_RoadMuWheels): right wheels 0.4 x left
  *   2500..     standstill approach held at 9 m/s
  * Wheel speeds omega = v (1 + kappa) / r with r = 0.306 m. 32-bit integer
  * arithmetic only (no 64-bit division helper on the M4).
@@ -248,6 +249,14 @@ static inline void stim_manoeuvre(uint32_t t, stim_values_t *v)
     v->fz[2] = (uint16_t)(640 - transfer);
     v->fz[3] = (uint16_t)(640 - transfer);
     v->mu = (t >= 1500u) ? 45u : 100u;
+    /* per-wheel friction (TFM_RoadMuWheels, 0.002 steps): the same as MuRoad,
+     * except split-mu 1000..1999 with the right wheels at 0.4 x the left */
+    const uint16_t mu_w = (uint16_t)(v->mu * 5u);
+    const uint16_t mu_r = ((t >= 1000u) && (t < 2000u)) ? (uint16_t)((mu_w * 2u) / 5u) : mu_w;
+    v->mu_wheel[0] = mu_w;
+    v->mu_wheel[1] = mu_r;
+    v->mu_wheel[2] = mu_w;
+    v->mu_wheel[3] = mu_r;
 }
 
 #endif /* VEC_FIRMWARE_STIM_H */
