@@ -249,7 +249,9 @@ uint32_t tfm_can_rx_invalid_mask(const tfm_can_rx_t *rx)
         return 0xFFFFFFFFu;
     }
     for (uint32_t i = 0u; i < rx->count; i++) {
-        mask |= ((rx->slots[i].status == (uint8_t)TFM_CAN_RX_INVALID) ? (1u << i) : 0u);
+        if (rx->slots[i].status == (uint8_t)TFM_CAN_RX_INVALID) {
+            mask |= (1u << i);
+        }
     }
     return mask;
 }
