@@ -10,7 +10,7 @@
 #include <stdint.h>
 
 #define TFM_DEFAULT_CALIBRATION_SIZE 165736u
-#define TFM_DEFAULT_CALIBRATION_CRC  0x84B87C8Au
+#define TFM_DEFAULT_CALIBRATION_CRC  0xFB1773EAu
 
 /** The blob bytes, 4-byte aligned. */
 extern const uint8_t tfm_default_calibration[TFM_DEFAULT_CALIBRATION_SIZE];

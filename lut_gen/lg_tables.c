@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "lg_blob_writer.h"
+#include "lg_dugoff_fit.h"
 #include "tfm_blob.h"
 #include "tfm_tables.h"
 
@@ -70,6 +71,9 @@ typedef struct {
 typedef struct {
     uint64_t key[2];
     lg_tire_state_t *st;
+    int dugoff_done;          /* 1: dugoff_mu_static / _decay computed */
+    double dugoff_mu_static;  /* lg_dugoff_fit of this state */
+    double dugoff_decay;
 } st_entry_t;
 
 typedef struct {
@@ -214,10 +218,54 @@ static const lg_tire_state_t *get_state(ctx_t *c, double fz, double p)
     c->sts[c->n_sts].key[0] = key[0];
     c->sts[c->n_sts].key[1] = key[1];
     c->sts[c->n_sts].st = st;
+    c->sts[c->n_sts].dugoff_done = 0;
     c->st_hash.slot[slot] = c->n_sts + 1;
     c->n_sts++;
     c->st_hash.n = c->n_sts;
     return st;
+}
+
+/* Effective Dugoff MU_STATIC and FRICTION_DECAY of the state at (fz, p)
+ * (lg_dugoff_fit), computed once per state: the fit runs on the reference
+ * road (road_mu = 1) because both the brush with Coulomb friction and
+ * Dugoff's form scale with road_mu (force / (mu Fz) a function of
+ * C sigma / (mu Fz) alone), so the effective mu0 / road_mu does not depend
+ * on road_mu; keeping it exactly constant along that axis also spares the
+ * axis refinement a near-constant table would otherwise trigger. */
+static int dugoff_params(ctx_t *c, double fz, double p, const lg_tire_state_t *st, double cx_norm,
+                         double cy_norm, double *mu_static, double *decay)
+{
+    uint64_t key[2] = {dbits(fz), dbits(p)};
+    size_t slot = 0;
+    long i = hash_find(&c->st_hash, c->sts, sizeof *c->sts, key, 2, &slot);
+    if (i < 0) {
+        ctx_fail(c, "internal: Dugoff fit of a state that is not cached");
+        return -1;
+    }
+    st_entry_t *e = &c->sts[i];
+    if (!e->dugoff_done) {
+        lg_dugoff_fit_input_t fi;
+        lg_dugoff_fit_t fo;
+        memset(&fi, 0, sizeof fi);
+        fi.st = st;
+        fi.cx_norm = cx_norm;
+        fi.cy_norm = cy_norm;
+        fi.slip_max = c->slip_max;
+        fi.mu0 = lg_tire_mu_static(st);
+        fi.as0 = lg_tire_friction_decay(st, 0.3 * c->speed);
+        if (lg_dugoff_fit(&fi, &fo) != 0) {
+            char m[128];
+            (void)snprintf(m, sizeof m, "Dugoff friction fit failed at Fz = %.1f N, p = %.1f kPa", fz, p);
+            ctx_fail(c, m);
+            return -1;
+        }
+        e->dugoff_mu_static = fo.mu_static;
+        e->dugoff_decay = fo.friction_decay;
+        e->dugoff_done = 1;
+    }
+    *mu_static = e->dugoff_mu_static;
+    *decay = e->dugoff_decay;
+    return 0;
 }
 
 static int forces(ctx_t *c, const lg_tire_state_t *st, double kappa, double alpha, double gamma, double mu,
@@ -389,8 +437,12 @@ static int eval_scalar(ctx_t *c, double fz, double mu, double p, double *v)
     v[11] = ck / st->carcass_x_n_per_m;
     v[12] = ca / st->carcass_y_n_per_m;
     v[13] = st->rolling_radius_m;
-    v[14] = lg_tire_mu_static(st);
-    v[15] = lg_tire_friction_decay(st, 0.3 * c->speed);
+    /* MU_STATIC, FRICTION_DECAY: Dugoff's effective mu0 of this (load,
+     * pressure) fitted to the brush curves (lg_dugoff_fit.h; the same for
+     * every road_mu), the law's own As */
+    if (dugoff_params(c, fz, p, st, v[6], v[7], &v[14], &v[15]) != 0) {
+        return -1;
+    }
     return 0;
 }
 

@@ -12,7 +12,8 @@
  * evaluated exactly at the breakpoints the ECU sees).
  *
  * Every value is computed from the models, nothing is fitted to constants
- * (lg_tire_model.h: ring footprint where the tire has [ring], brush forces):
+ * (lg_tire_model.h: ring footprint where the tire has [ring], brush forces;
+ * MU_STATIC is fitted to the brush model's own curves):
  *   MU_PEAK_* / SLIP_PEAK_* / ALPHA_PEAK  peak of the brush force-slip curve
  *       (dense sampling, golden-section refinement) and the smallest slip
  *       reaching (1 - 1e-3) of that peak (well defined on a Coulomb plateau
@@ -28,8 +29,12 @@
  *       relaxation length = slip stiffness / carcass stiffness, Pacejka 2012
  *       sec. 7.2 / 5.x);
  *   ROLLING_RADIUS  ring free rolling radius R*e (eq. 24) or the file's Re;
- *   MU_STATIC  friction law at zero sliding speed at the mean pressure, on the
- *       reference road (so it is the ratio mu/road_mu);
+ *   MU_STATIC  Dugoff's effective mu0 / road_mu: least squares of the ECU's
+ *       Dugoff + friction-ellipse force against the brush curves (Coulomb
+ *       friction at the law's zero-speed value at the mean pressure, on the
+ *       reference road) over 0.5 .. 1.5 x the peak slips (lg_dugoff_fit.h;
+ *       about 1.10 x the law's mu0 for a parabolic brush); one value per
+ *       (load, pressure), the same for every road_mu;
  *   FRICTION_DECAY  least-squares Dugoff As of the law over sliding speeds
  *       0 .. 0.3 x speed (exact for Dugoff, 0 for Coulomb);
  *   curves  |Fx|/Fz braking, Fx/Fz driving, |Fy|/Fz, and -Mz/Fy vs |alpha|.
