@@ -131,14 +131,23 @@ int lg_dugoff_fit(const lg_dugoff_fit_input_t *in, lg_dugoff_fit_t *out)
         for (int j = 1; j <= LG_DUGOFF_FIT_SLIPS; j++) {
             double s = ps * (LG_DUGOFF_FIT_RANGE_LO +
                              (LG_DUGOFF_FIT_RANGE - LG_DUGOFF_FIT_RANGE_LO) * (double)j / LG_DUGOFF_FIT_SLIPS);
-            s = fmin(s, (d == 2) ? 1.0 : 0.95);
+            /* samples fade out towards the end of the slip range (weight
+             * (1 - (s / cap)^4)^2, zero beyond): a soft tire whose peak lies
+             * near the end (e.g. mrf-4.00-8 driving) keeps a fit that is
+             * smooth in load and pressure instead of piling samples at the cap */
+            const double cap = (d == 2) ? 1.0 : in->slip_max;
+            double u = s / cap, taper = (u < 1.0) ? (1.0 - u * u * u * u) * (1.0 - u * u * u * u) : 0.0;
+            s = fmin(s, cap);
             lg_brush_output_t o;
             double kappa = (d == 0) ? -s : (d == 1) ? s : 0.0;
             double alpha = (d == 2) ? s : 0.0;
             int i = sm->n++;
             sm->dir[i] = d;
             sm->s[i] = s;
-            sm->w[i] = k_weight[d];
+            sm->w[i] = k_weight[d] * taper;
+            if (!(taper > 0.0)) {
+                continue;
+            }
             if (!(ps > 0.0) || lg_tire_forces(cs, kappa, alpha, 0.0, 1.0, 0.0, &o) < 0) {
                 out->brush_failures++;
                 sm->w[i] = 0.0;

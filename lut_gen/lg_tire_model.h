@@ -82,7 +82,9 @@ void lg_tire_ring_params(const lg_tire_t *t, double pressure_kpa, lg_ring_params
 
 /**
  * Friction at zero sliding speed of the state's law on the reference road
- * (road_mu = 1) at the mean contact pressure Fz / area (MU_STATIC), and the
+ * (road_mu = 1) at the mean contact pressure Fz / area (the law's mu0; the
+ * MU_STATIC table holds Dugoff's effective value fitted from it,
+ * lg_dugoff_fit.h), and the
  * least-squares Dugoff decay As [s/m] of mu(Vs)/mu(0) = 1 - As Vs over
  * Vs in [0, vs_max] (FRICTION_DECAY; exact for the Dugoff law).
  */
