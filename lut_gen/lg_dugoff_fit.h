@@ -33,7 +33,9 @@
  * Least squares over m (golden-section search, fixed step count,
  * deterministic) of (F_dugoff - F_brush) / Fz at LG_DUGOFF_FIT_SLIPS slips
  * per direction evenly in (0.5, 1.5] x that direction's peak slip (braking
- * |kappa|, driving kappa, lateral |alpha|): the range the host_sim ABS keeps
+ * |kappa|, driving kappa, lateral |alpha|; weights fading to zero towards
+ * the end of the slip range, so a peak near the range end keeps the fit
+ * smooth in load and pressure): the range the host_sim ABS keeps
  * the braked wheels in for 92 / 95 / 99.6 % of the time on dry / wet / ice
  * (below 0.5 x only while the brake pressure is first applied); braking and
  * driving Fx(kappa) weighted 1, lateral Fy(alpha) 0.5 (one MU_STATIC serves
