@@ -43,7 +43,10 @@ typedef enum {
     TFM_TABLE_RELAX_X           = 12, /**< longitudinal relaxation length, unit METRE */
     TFM_TABLE_RELAX_Y           = 13, /**< lateral relaxation length, unit METRE */
     TFM_TABLE_ROLLING_RADIUS    = 14, /**< effective rolling radius re, unit METRE */
-    TFM_TABLE_MU_STATIC         = 15, /**< Dugoff / Gim friction at zero sliding speed / mu_road, unit NONE */
+    TFM_TABLE_MU_STATIC         = 15, /**< friction at zero sliding speed / mu_road used by Dugoff and Gim, unit NONE:
+                                             Dugoff's effective mu0, fitted by lut_gen (lg_dugoff_fit.c) to the
+                                             brush curves over 0.5..1.5 x the peak slips (about 1.02..1.12 x the
+                                             friction law's mu0) */
     TFM_TABLE_FRICTION_DECAY    = 16, /**< Dugoff As in mu = mu0 (1 - As Vs), unit S_PER_M */
     /* ---- curve tables, axes (load, road friction, slip) ---- */
     TFM_TABLE_MUX_BRAKE_CURVE   = 32, /**< |Fx|/Fz vs |kappa| braking, unit NONE */
