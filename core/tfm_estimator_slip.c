@@ -24,9 +24,24 @@ int32_t tfm_est_atan_q16(int32_t t_q16)
 {
     int32_t a = est_abs(t_q16);                         /* Q16.16 */
     uint32_t big = (uint32_t)(a > EST_ONE_Q16);
-    int32_t inv = est_div_u(65536u, (uint32_t)a, 16);   /* 1/|t|, Q16.16 */
-    int32_t x = est_sel(big, inv, a);                   /* [0, 1], Q16.16 */
-    int32_t x30 = est_min(x, EST_ONE_Q16) * 16384;      /* Q2.30 */
+    /* 1/|t| in Q16.16, used only when |t| > 1: est_div_u(2^16, a, 16)'s
+     * steps for a in (2^16, 2^31), where it needs neither its clamps nor its
+     * overflow flag (ld = clz(a) <= 15, d1 in [2^15, 2^16], q <= 2^16, the
+     * exponent 15 - ld >= 0 is a right shift): the same value.  a is raised
+     * to 2^16 + 1 first so the divisor is never 0 (the value for |t| <= 1 is
+     * not used). */
+    uint32_t ab = ((uint32_t)a > 65537u) ? (uint32_t)a : 65537u;
+    uint32_t ld = est_clz(ab);
+    uint32_t dn = ab << ld;
+    uint32_t d1 = (dn >> 16) + ((dn >> 15) & 1u);      /* [2^15, 2^16] */
+    uint32_t q = 0x80000000u / d1;
+    uint32_t rem = 0x80000000u - (q * d1);
+    q += (uint32_t)((rem << 1) >= d1);                  /* <= 2^16 */
+    uint32_t rs = 15u - ld;
+    uint32_t inv = (q + ((1u << rs) >> 1)) >> rs;        /* <= 2^16 */
+    /* x in [0, 1] on both sides (inv <= 2^16), so no clamp */
+    int32_t x = est_sel(big, (int32_t)inv, a);          /* Q16.16 */
+    int32_t x30 = x * 16384;                            /* Q2.30 */
     int32_t x2 = est_mul_b(x30, x30, 30u);                /* Q2.30 */
     int32_t p = ATAN_C9;
     p = ATAN_C7 + est_mul_b(p, x2, 30u);
