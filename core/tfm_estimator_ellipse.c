@@ -27,9 +27,25 @@ int32_t tfm_est_ellipse(est_force_t *f, int32_t fx_lim_brake, int32_t fx_lim_dri
      * ellipse are put on the ellipse shrunk by b, continuously (no step at
      * e = 1), which keeps them inside after the division's error (<= 3e-5) */
     /* (- 2 LSB, floored at 0: a zero limit with a force gives exactly 0) */
-    int32_t sc = est_min(est_max(est_div_u(65536u - 16u, (uint32_t)ei, 16) - 2, 0), EST_ONE_Q16);
-    f->fx = est_mul_frac16(f->fx, sc);   /* = est_mul_q16 for 0 <= sc <= 1 */
-    f->fy = est_mul_frac16(f->fy, sc);
-    f->mz = est_mul_frac16(f->mz, sc);
+    /* est_div_u(2^16 - 16, ei, 16) for ei in [2, 2^31 - 1], without the
+     * clamps it needs for other operands: n = 65520 normalizes to
+     * 0xFFF00000 (clz 16), d1 in [2^15, 2^16] so q <= 131041 < 2^17 (no
+     * quotient clamp), the exponent ld - 16 is in -15..14 (no overflow flag,
+     * the result is below 2^31: no final clamp) -- the same value */
+    uint32_t ld = est_clz((uint32_t)ei);                /* 1..30 */
+    uint32_t dn = (uint32_t)ei << ld;
+    uint32_t d1 = (dn >> 16) + ((dn >> 15) & 1u);       /* [2^15, 2^16] */
+    uint32_t q = 0xFFF00000u / d1;
+    uint32_t rem = 0xFFF00000u - (q * d1);
+    q += (uint32_t)((rem << 1) >= d1);
+    int32_t ex2 = (int32_t)ld - 16;
+    uint32_t l = (uint32_t)est_max(ex2, 0);
+    uint32_t r = (uint32_t)est_max(-ex2, 0);
+    uint32_t inv = ((q << l) + ((1u << r) >> 1)) >> r;  /* < 2^31 */
+    /* unsigned from here (0 <= sc <= 1): the products are UMULL only */
+    uint32_t sc = est_umin((uint32_t)est_max((int32_t)inv - 2, 0), (uint32_t)EST_ONE_Q16);
+    f->fx = est_mul_frac16(f->fx, (int32_t)sc);   /* = est_mul_q16 for 0 <= sc <= 1 */
+    f->fy = est_mul_frac16(f->fy, (int32_t)sc);
+    f->mz = est_mul_frac16(f->mz, (int32_t)sc);
     return (int32_t)est_umin(e, (uint32_t)EST_ONE_Q16);
 }
