@@ -330,7 +330,24 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t camber_py = est_mul(cg, camber, 12u);            /* Q12.20 */
     s.py = est_mul(cy, tana, 20u) - camber_py;               /* Q12.20 */
     s.opk = EST_ONE_Q16 + est_rsh32(kappa, 8u);              /* Q16.16, >= 0 */
-    s.r = est_div_u(65536u, (uint32_t)s.opk, 24);          /* Q8.24 */
+    /* 1 / (1 + kappa), Q8.24: est_div_u(2^16, opk, 24)'s steps for opk in
+     * [0, 5 2^16] (kappa in [-1, 4]): clz(opk) >= 13, so the exponent
+     * clz - 7 is >= 6 (a left shift only) and a non-zero divisor gives a
+     * quotient <= 2^16 (no quotient clamp); opk < 2^9 or 0 saturates.  The
+     * same value (checked for every opk of the range) */
+    uint32_t uopk = (uint32_t)s.opk;
+    uint32_t ldk = est_clz(uopk);
+    uint32_t dnk = uopk << ldk;
+    uint32_t dk1 = (dnk >> 16) + ((dnk >> 15) & 1u);          /* [2^15, 2^16] or 0 */
+    uint32_t dkz = (uint32_t)(uopk == 0u);
+    uint32_t ddk = dk1 | dkz;
+    uint32_t qk = 0x80000000u / ddk;
+    uint32_t remk = 0x80000000u - (qk * ddk);
+    qk += (uint32_t)((remk << 1) >= ddk);
+    int32_t ek = (int32_t)ldk - 7;
+    uint32_t vk = qk << (uint32_t)est_clamp(ek, 0, 15);
+    vk |= 0u - ((uint32_t)(ek > 15) | dkz);
+    s.r = (int32_t)est_umin(vk, (uint32_t)INT32_MAX);       /* Q8.24 */
 
     /* ---- tire model ---- */
     if (cfg->model == (uint32_t)TFM_EST_MODEL_TABLE) {
