@@ -145,7 +145,8 @@ static inline int32_t est_mul_frac16(int32_t a, int32_t sc)
  *  knows non-negative as a sign-extended 64-bit product (UMULL + MLA). */
 static inline int32_t est_mulu(int32_t a, int32_t b, uint32_t k)
 {
-    uint64_t p = (uint64_t)((int64_t)a * (int64_t)b);
+    int64_t ps = (int64_t)a * (int64_t)b;                 /* >= 0 */
+    uint64_t p = (uint64_t)ps;
     p = (p + (((uint64_t)1 << k) >> 1)) >> k;
     p = (p > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : p;
     return (int32_t)p;
@@ -157,7 +158,8 @@ static inline int32_t est_mulu_q16(int32_t a, int32_t b) { return est_mulu(a, b,
 static inline int32_t est_mulu_b(int32_t a, int32_t b, uint32_t k)
 {
     /* signed product = unsigned product for a, b >= 0 (see est_mulu) */
-    uint64_t p = (uint64_t)((int64_t)a * (int64_t)b) + (((uint64_t)1 << k) >> 1);
+    int64_t ps = (int64_t)a * (int64_t)b;                 /* >= 0 */
+    uint64_t p = (uint64_t)ps + (((uint64_t)1 << k) >> 1);
     uint32_t r = (uint32_t)(p >> k);
     return (int32_t)r;
 }
