@@ -25,8 +25,11 @@
 static int32_t gim_ratio(int32_t z, int32_t r, int32_t mu, int32_t ks)
 {
     int32_t zc = est_min(z, EST_ONE_Q16);
-    int32_t poly = EST_ONE_Q16 - zc + est_mulu_q16(zc, zc) / 3;    /* Q16.16 */
-    int32_t adh = est_mulu_q16(poly, r);                            /* Q8.24 */
+    /* zc in [0, 1]: zc^2 <= 2^32 needs no saturation (est_mulu_b: the same
+     * value as est_mulu_q16); poly in [2/3, 1] and r <= 2^31 - 1, so
+     * poly r + 2^15 < 2^47 and the Q8.24 result <= 2^31 - 1: none either */
+    int32_t poly = EST_ONE_Q16 - zc + est_mulu_b(zc, zc, 16u) / 3; /* Q16.16 */
+    int32_t adh = est_mulu_b(poly, r, 16u);                         /* Q8.24 */
     int32_t sli = est_div_u((uint32_t)mu, (uint32_t)ks, 20);        /* Q8.24 */
     return est_sel((uint32_t)(z < EST_ONE_Q16), adh, sli);
 }
@@ -35,7 +38,9 @@ static int32_t gim_ratio(int32_t z, int32_t r, int32_t mu, int32_t ks)
 static int32_t ln_cubed(int32_t z)
 {
     int32_t ln = EST_ONE_Q16 - est_min(z, EST_ONE_Q16);
-    return est_mulu_q16(est_mulu_q16(ln, ln), ln);
+    /* ln in [0, 1] (Q16.16): the products are <= 2^32, their Q16.16 results
+     * <= 2^16, no saturation (est_mulu_b = est_mulu_q16 here) */
+    return est_mulu_b(est_mulu_b(ln, ln, 16u), ln, 16u);
 }
 
 void tfm_est_gim(const est_slip_t *s, uint32_t combine, est_force_t *f)
