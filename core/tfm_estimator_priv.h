@@ -138,15 +138,10 @@ static inline int32_t est_mul_frac16(int32_t a, int32_t sc)
     uint32_t u = (uint32_t)((p + 32768u) >> 16);                    /* <= 2^31 */
     return est_signed((int32_t)est_umin(u, (uint32_t)INT32_MAX), (uint32_t)(a < 0));
 }
-/** Non-negative a, b: (a * b) / 2^k rounded, saturated to INT32_MAX.
- *  The product is the signed one (SMULL), equal to the unsigned product for
- *  a, b >= 0 (every caller's operands are, by construction: clamps, |x|,
- *  quotients of est_div_u): gcc 12 compiles the unsigned form of a value it
- *  knows non-negative as a sign-extended 64-bit product (UMULL + MLA). */
+/** Non-negative a, b: (a * b) / 2^k rounded, saturated to INT32_MAX. */
 static inline int32_t est_mulu(int32_t a, int32_t b, uint32_t k)
 {
-    int64_t ps = (int64_t)a * (int64_t)b;                 /* >= 0 */
-    uint64_t p = (uint64_t)ps;
+    uint64_t p = (uint64_t)(uint32_t)a * (uint64_t)(uint32_t)b;
     p = (p + (((uint64_t)1 << k) >> 1)) >> k;
     p = (p > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : p;
     return (int32_t)p;
@@ -157,9 +152,7 @@ static inline int32_t est_mulu_q16(int32_t a, int32_t b) { return est_mulu(a, b,
  *  (the caller states the bound); k in 1..32. */
 static inline int32_t est_mulu_b(int32_t a, int32_t b, uint32_t k)
 {
-    /* signed product = unsigned product for a, b >= 0 (see est_mulu) */
-    int64_t ps = (int64_t)a * (int64_t)b;                 /* >= 0 */
-    uint64_t p = (uint64_t)ps + (((uint64_t)1 << k) >> 1);
+    uint64_t p = ((uint64_t)(uint32_t)a * (uint64_t)(uint32_t)b) + (((uint64_t)1 << k) >> 1);
     uint32_t r = (uint32_t)(p >> k);
     return (int32_t)r;
 }
