@@ -5,7 +5,9 @@
  * pseudo-random operands (edge values included): est_div_u, est_sqrt_u64,
  * est_mul, est_mul_b, est_mulu, est_mul_frac16, est_shift_cal, the unsaturated
  * est_mulu_b / est_mul_sb (within their bounds) and the 32-bit pressure split of the cell
- * weights (tfm_est_scalars). */
+ * weights (tfm_est_scalars); tfm_est_atan_q16 and tfm_est_ellipse against
+ * their forms with the general est_div_u (before their reciprocals were
+ * specialized to their operand ranges). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -218,6 +220,42 @@ static void mul_matches_reference(void **st)
     assert_int_equal(est_mul(INT32_MIN, 1, 1u), ref_mul(INT32_MIN, 1, 1u));
 }
 
+/* tfm_est_atan_q16 and tfm_est_ellipse as they were before their
+ * reciprocals were specialized (est_div_u with all its clamps) */
+static int32_t ref_atan_q16(int32_t t_q16)
+{
+    int32_t a = est_abs(t_q16);
+    uint32_t big = (uint32_t)(a > EST_ONE_Q16);
+    int32_t inv = est_div_u(65536u, (uint32_t)a, 16);
+    int32_t x = est_sel(big, inv, a);
+    int32_t x30 = est_min(x, EST_ONE_Q16) * 16384;
+    int32_t x2 = est_mul_b(x30, x30, 30u);
+    int32_t p = 22371518;
+    p = -91410863 + est_mul_b(p, x2, 30u);
+    p = 193424926 + est_mul_b(p, x2, 30u);
+    p = -354656388 + est_mul_b(p, x2, 30u);
+    p = 1073597943 + est_mul_b(p, x2, 30u);
+    int32_t y = est_mul_b(p, x30, 30u);
+    y = est_sel(big, 1686629713 - y, y);
+    int32_t r = est_rsh32(y, 14u);
+    return est_signed(r, (uint32_t)(t_q16 < 0));
+}
+
+static int32_t ref_ellipse(est_force_t *f, int32_t fx_lim_brake, int32_t fx_lim_drive,
+                           int32_t fy_lim)
+{
+    int32_t limx = est_sel((uint32_t)(f->fx < 0), fx_lim_brake, fx_lim_drive);
+    uint64_t ex = (uint64_t)(uint32_t)est_div_u(est_uabs(f->fx), (uint32_t)limx, 16);
+    uint64_t ey = (uint64_t)(uint32_t)est_div_u(est_uabs(f->fy), (uint32_t)fy_lim, 16);
+    uint32_t e = est_sqrt_u64((ex * ex) + (ey * ey));
+    int32_t ei = (int32_t)est_umin(e, (uint32_t)INT32_MAX - 2u) + 2;
+    int32_t sc = est_min(est_max(est_div_u(65536u - 16u, (uint32_t)ei, 16) - 2, 0), EST_ONE_Q16);
+    f->fx = est_mul_frac16(f->fx, sc);
+    f->fy = est_mul_frac16(f->fy, sc);
+    f->mz = est_mul_frac16(f->mz, sc);
+    return (int32_t)est_umin(e, (uint32_t)EST_ONE_Q16);
+}
+
 static void mulu_matches_reference(void **st)
 {
     (void)st;
@@ -238,6 +276,48 @@ static void mulu_matches_reference(void **st)
                                  ref_mulu((int32_t)(uint32_t)a, (int32_t)b, k));
             }
         }
+    }
+}
+
+static void atan_matches_reference(void **st)
+{
+    (void)st;
+    /* every t with |t| <= 8 (the contract), then any int32 */
+    for (int32_t t = -8 * 65536; t <= 8 * 65536; t++) {
+        assert_int_equal(tfm_est_atan_q16(t), ref_atan_q16(t));
+    }
+    const int32_t edge[6] = {INT32_MIN, INT32_MIN + 1, INT32_MAX, INT32_MAX - 1, 65537, -65537};
+    for (int i = 0; i < 6; i++) {
+        assert_int_equal(tfm_est_atan_q16(edge[i]), ref_atan_q16(edge[i]));
+    }
+    for (long i = 0; i < N_RANDOM; i++) {
+        int32_t t = (int32_t)pick();
+        assert_int_equal(tfm_est_atan_q16(t), ref_atan_q16(t));
+    }
+}
+
+static void ellipse_matches_reference(void **st)
+{
+    (void)st;
+    for (long i = 0; i < N_RANDOM; i++) {
+        /* forces any int32 but INT32_MIN (the models saturate to
+         * +-INT32_MAX), limits 0 .. 2^29 (Q8.24 friction limits below 32),
+         * small ones often (the zero-limit and large-ratio paths) */
+        est_force_t f;
+        f.fx = est_max((int32_t)pick(), -INT32_MAX);
+        f.fy = est_max((int32_t)pick(), -INT32_MAX);
+        f.mz = est_max((int32_t)pick(), -INT32_MAX);
+        uint32_t sh = rnd() % 30u;
+        int32_t lb = (int32_t)((rnd() & 0x1FFFFFFFu) >> sh);
+        int32_t ld = (int32_t)((rnd() & 0x1FFFFFFFu) >> sh);
+        int32_t ly = (int32_t)((rnd() & 0x1FFFFFFFu) >> (rnd() % 30u));
+        est_force_t g = f;
+        int32_t u = tfm_est_ellipse(&f, lb, ld, ly);
+        int32_t v = ref_ellipse(&g, lb, ld, ly);
+        assert_int_equal(u, v);
+        assert_int_equal(f.fx, g.fx);
+        assert_int_equal(f.fy, g.fy);
+        assert_int_equal(f.mz, g.mz);
     }
 }
 
@@ -360,6 +440,8 @@ int main(void)
         cmocka_unit_test(mul_matches_reference),
         cmocka_unit_test(mulu_matches_reference),
         cmocka_unit_test(shift_cal_matches_reference),
+        cmocka_unit_test(atan_matches_reference),
+        cmocka_unit_test(ellipse_matches_reference),
         cmocka_unit_test(mulu_b_matches_mulu_below_bound),
         cmocka_unit_test(mul_sb_matches_mul_below_bound),
         cmocka_unit_test(mul_frac16_matches_mul_q16),
