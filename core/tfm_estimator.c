@@ -301,20 +301,7 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
      * without saturation */
     int64_t vsx64 = est_rsh64((int64_t)omega * re_q28, 24u) - ((int64_t)vx * 16);
     int32_t vsx = (int32_t)vsx64;
-    /* 1 / D, Q4.28: est_div_u(2^16, D, 28)'s steps for D in [2^13, 2^24)
-     * (D >= v_low / 2 >= 1/4 m/s, D <= 200 m/s), where clz(D) is 8..18: the
-     * rounded divisor d1 is in [2^15, 2^16] (never 0), the quotient of 2^31
-     * by it <= 2^16 (no quotient clamp), the exponent clz - 3 in 5..15 (a
-     * left shift only, no overflow flag); the final clamp stays (D = 2^13
-     * gives 2^31).  The same value (checked for every D of the range) */
-    uint32_t ldd = est_clz((uint32_t)D);
-    uint32_t dnn = (uint32_t)D << ldd;
-    uint32_t dd1 = (dnn >> 16) + ((dnn >> 15) & 1u);          /* [2^15, 2^16] */
-    uint32_t qd = 0x80000000u / dd1;
-    uint32_t remd = 0x80000000u - (qd * dd1);
-    qd += (uint32_t)((remd << 1) >= dd1);
-    uint32_t sd = (uint32_t)est_clamp((int32_t)ldd - 3, 0, 15);
-    int32_t inv_d = (int32_t)est_umin(qd << sd, (uint32_t)INT32_MAX);
+    int32_t inv_d = est_recip_d_q28(D);                        /* 1 / D, Q4.28 */
     /* slips in Q8.24 (the linear range at low friction is |kappa| < mu / cx) */
     int32_t kappa = est_clamp(est_mul(vsx, inv_d, 24u), -EST_ONE_Q24, TFM_EST_KAPPA_MAX_Q16 * 256);
     int32_t tana = est_clamp(est_mul(vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
@@ -330,24 +317,7 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t camber_py = est_mul(cg, camber, 12u);            /* Q12.20 */
     s.py = est_mul(cy, tana, 20u) - camber_py;               /* Q12.20 */
     s.opk = EST_ONE_Q16 + est_rsh32(kappa, 8u);              /* Q16.16, >= 0 */
-    /* 1 / (1 + kappa), Q8.24: est_div_u(2^16, opk, 24)'s steps for opk in
-     * [0, 5 2^16] (kappa in [-1, 4]): clz(opk) >= 13, so the exponent
-     * clz - 7 is >= 6 (a left shift only) and a non-zero divisor gives a
-     * quotient <= 2^16 (no quotient clamp); opk < 2^9 or 0 saturates.  The
-     * same value (checked for every opk of the range) */
-    uint32_t uopk = (uint32_t)s.opk;
-    uint32_t ldk = est_clz(uopk);
-    uint32_t dnk = uopk << ldk;
-    uint32_t dk1 = (dnk >> 16) + ((dnk >> 15) & 1u);          /* [2^15, 2^16] or 0 */
-    uint32_t dkz = (uint32_t)(uopk == 0u);
-    uint32_t ddk = dk1 | dkz;
-    uint32_t qk = 0x80000000u / ddk;
-    uint32_t remk = 0x80000000u - (qk * ddk);
-    qk += (uint32_t)((remk << 1) >= ddk);
-    int32_t ek = (int32_t)ldk - 7;
-    uint32_t vk = qk << (uint32_t)est_clamp(ek, 0, 15);
-    vk |= 0u - ((uint32_t)(ek > 15) | dkz);
-    s.r = (int32_t)est_umin(vk, (uint32_t)INT32_MAX);       /* Q8.24 */
+    s.r = est_recip_opk_q24(s.opk);                          /* Q8.24 */
 
     /* ---- tire model ---- */
     if (cfg->model == (uint32_t)TFM_EST_MODEL_TABLE) {

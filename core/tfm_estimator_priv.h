@@ -239,6 +239,53 @@ static inline int32_t est_div_u(uint32_t n, uint32_t d, int32_t k)
     v |= 0u - over;
     return (int32_t)est_umin(v, (uint32_t)INT32_MAX);
 }
+/**
+ * 1 / D in Q4.28 for the slip denominator D (m/s, Q16.16) in [2^13, 2^24)
+ * (D >= v_low / 2 >= 1/4 m/s by the configuration check, D <= 200 m/s by
+ * the input clamps): est_div_u(2^16, D, 28)'s steps without the clamps it
+ * needs for other operands.  clz(D) is 8..18, so the rounded divisor d1 is
+ * in [2^15, 2^16] (never 0), the quotient of 2^31 by it <= 2^16 (no
+ * quotient clamp) and the exponent clz - 3 in 5..15 (a left shift only, no
+ * overflow flag); the final clamp stays (D = 2^13 gives 2^31).  The same
+ * value as est_div_u for every D of the range (tests/core/
+ * test_tfm_estimator_equiv.c, exhaustive).
+ */
+static inline int32_t est_recip_d_q28(int32_t D)
+{
+    uint32_t ld = est_clz((uint32_t)D);
+    uint32_t dn = (uint32_t)D << ld;
+    uint32_t d1 = (dn >> 16) + ((dn >> 15) & 1u);          /* [2^15, 2^16] */
+    uint32_t q = 0x80000000u / d1;
+    uint32_t rem = 0x80000000u - (q * d1);
+    q += (uint32_t)((rem << 1) >= d1);
+    uint32_t sh = (uint32_t)est_clamp((int32_t)ld - 3, 0, 15);
+    return (int32_t)est_umin(q << sh, (uint32_t)INT32_MAX);
+}
+/**
+ * 1 / (1 + kappa) in Q8.24 for opk = 1 + kappa (Q16.16) in [0, 5 2^16]
+ * (kappa in [-1, 4]): est_div_u(2^16, opk, 24)'s steps without its
+ * right-shift path and quotient clamp: clz(opk) >= 13, so the exponent
+ * clz - 7 is >= 6 (a left shift only) and a non-zero divisor gives a
+ * quotient <= 2^16; opk < 2^9 or 0 saturates to INT32_MAX.  The same value
+ * as est_div_u for every opk of the range (test_tfm_estimator_equiv.c,
+ * exhaustive).
+ */
+static inline int32_t est_recip_opk_q24(int32_t opk)
+{
+    uint32_t u = (uint32_t)opk;
+    uint32_t ld = est_clz(u);
+    uint32_t dn = u << ld;
+    uint32_t d1 = (dn >> 16) + ((dn >> 15) & 1u);          /* [2^15, 2^16] or 0 */
+    uint32_t dz = (uint32_t)(u == 0u);
+    uint32_t dd = d1 | dz;
+    uint32_t q = 0x80000000u / dd;
+    uint32_t rem = 0x80000000u - (q * dd);
+    q += (uint32_t)((rem << 1) >= dd);
+    int32_t e = (int32_t)ld - 7;
+    uint32_t v = q << (uint32_t)est_clamp(e, 0, 15);
+    v |= 0u - ((uint32_t)(e > 15) | dz);
+    return (int32_t)est_umin(v, (uint32_t)INT32_MAX);
+}
 /** Signed n * 2^k / d, saturated (sign of n/d). */
 static inline int32_t est_div_s(int32_t n, int32_t d, int32_t k)
 {

@@ -7,7 +7,8 @@
  * est_mulu_b / est_mul_sb (within their bounds) and the 32-bit pressure split of the cell
  * weights (tfm_est_scalars); tfm_est_atan_q16 and tfm_est_ellipse against
  * their forms with the general est_div_u (before their reciprocals were
- * specialized to their operand ranges). */
+ * specialized to their operand ranges), est_recip_d_q28 / est_recip_opk_q24
+ * against est_div_u on their whole ranges. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -321,6 +322,27 @@ static void ellipse_matches_reference(void **st)
     }
 }
 
+static void recips_match_div_u(void **st)
+{
+    (void)st;
+    /* every D of [2^13, 200 m/s] (the sanitized run: a stride, edges kept) */
+#if defined(TFM_TEST_SANITIZED)
+    const int32_t step_d = 61;
+#else
+    const int32_t step_d = 1;
+#endif
+    for (int32_t d = 8192; d <= 200 * 65536; d += step_d) {
+        assert_int_equal(est_recip_d_q28(d), est_div_u(65536u, (uint32_t)d, 28));
+    }
+    for (int32_t d = 200 * 65536 - 100; d <= 200 * 65536; d++) {
+        assert_int_equal(est_recip_d_q28(d), est_div_u(65536u, (uint32_t)d, 28));
+    }
+    /* every 1 + kappa of [0, 5] */
+    for (int32_t opk = 0; opk <= 5 * 65536; opk++) {
+        assert_int_equal(est_recip_opk_q24(opk), est_div_u(65536u, (uint32_t)opk, 24));
+    }
+}
+
 static void shift_cal_matches_reference(void **st)
 {
     (void)st;
@@ -441,6 +463,7 @@ int main(void)
         cmocka_unit_test(mulu_matches_reference),
         cmocka_unit_test(shift_cal_matches_reference),
         cmocka_unit_test(atan_matches_reference),
+        cmocka_unit_test(recips_match_div_u),
         cmocka_unit_test(ellipse_matches_reference),
         cmocka_unit_test(mulu_b_matches_mulu_below_bound),
         cmocka_unit_test(mul_sb_matches_mul_below_bound),
