@@ -301,7 +301,7 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
      * without saturation */
     int64_t vsx64 = est_rsh64((int64_t)omega * re_q28, 24u) - ((int64_t)vx * 16);
     int32_t vsx = (int32_t)vsx64;
-    int32_t inv_d = est_div_u(65536u, (uint32_t)D, 28);       /* 1 / D, Q4.28 (D >= 1/8) */
+    int32_t inv_d = est_recip_d_q28(D);                        /* 1 / D, Q4.28 */
     /* slips in Q8.24 (the linear range at low friction is |kappa| < mu / cx) */
     int32_t kappa = est_clamp(est_mul(vsx, inv_d, 24u), -EST_ONE_Q24, TFM_EST_KAPPA_MAX_Q16 * 256);
     int32_t tana = est_clamp(est_mul(vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
@@ -317,7 +317,7 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t camber_py = est_mul(cg, camber, 12u);            /* Q12.20 */
     s.py = est_mul(cy, tana, 20u) - camber_py;               /* Q12.20 */
     s.opk = EST_ONE_Q16 + est_rsh32(kappa, 8u);              /* Q16.16, >= 0 */
-    s.r = est_div_u(65536u, (uint32_t)s.opk, 24);          /* Q8.24 */
+    s.r = est_recip_opk_q24(s.opk);                          /* Q8.24 */
 
     /* ---- tire model ---- */
     if (cfg->model == (uint32_t)TFM_EST_MODEL_TABLE) {
