@@ -30,7 +30,10 @@ void hs_replay_default_config(hs_replay_config_t *cfg)
     cfg->diag = stderr;
 }
 
-hs_replay_frame_kind_t hs_replay_classify(const tfm_can_frame_t *f)
+/* Kind of one frame; by_id (NULL: look every id up in the message table) is
+ * the per-run index of the 11-bit ids (same result, one load per frame). */
+static hs_replay_frame_kind_t classify_with(const tfm_can_frame_t *f,
+                                            const tfm_can_message_t *const *by_id)
 {
     if ((f->flags & TFM_CAN_FLAG_ERR) != 0u) {
         return HS_REPLAY_FRAME_ERROR;
@@ -38,7 +41,8 @@ hs_replay_frame_kind_t hs_replay_classify(const tfm_can_frame_t *f)
     if ((f->flags & TFM_CAN_FLAG_EXT) != 0u) {
         return HS_REPLAY_FRAME_UNKNOWN_ID;
     }
-    const tfm_can_message_t *m = tfm_can_message_by_id(f->id);
+    const tfm_can_message_t *m = (by_id != NULL && f->id <= TFM_CAN_SFF_MASK)
+                                     ? by_id[f->id] : tfm_can_message_by_id(f->id);
     if (m == NULL) {
         return HS_REPLAY_FRAME_UNKNOWN_ID;
     }
@@ -49,6 +53,11 @@ hs_replay_frame_kind_t hs_replay_classify(const tfm_can_frame_t *f)
         return HS_REPLAY_FRAME_WRONG_LENGTH;
     }
     return HS_REPLAY_FRAME_INPUT;
+}
+
+hs_replay_frame_kind_t hs_replay_classify(const tfm_can_frame_t *f)
+{
+    return classify_with(f, NULL);
 }
 
 static void set_err(char *err, size_t n, const char *fmt, ...)
@@ -93,23 +102,7 @@ static void index_ids(log_in_t *in)
 /* hs_replay_classify with the id index (same result for every frame). */
 static hs_replay_frame_kind_t classify_indexed(const log_in_t *in, const tfm_can_frame_t *f)
 {
-    if ((f->flags & TFM_CAN_FLAG_ERR) != 0u) {
-        return HS_REPLAY_FRAME_ERROR;
-    }
-    if ((f->flags & TFM_CAN_FLAG_EXT) != 0u) {
-        return HS_REPLAY_FRAME_UNKNOWN_ID;
-    }
-    const tfm_can_message_t *m = (f->id <= TFM_CAN_SFF_MASK) ? in->by_id[f->id] : tfm_can_message_by_id(f->id);
-    if (m == NULL) {
-        return HS_REPLAY_FRAME_UNKNOWN_ID;
-    }
-    if (!m->is_input) {
-        return HS_REPLAY_FRAME_NOT_INPUT;
-    }
-    if ((f->flags & (TFM_CAN_FLAG_RTR | TFM_CAN_FLAG_FD)) != 0u || f->len != m->length) {
-        return HS_REPLAY_FRAME_WRONG_LENGTH;
-    }
-    return HS_REPLAY_FRAME_INPUT;
+    return classify_with(f, in->by_id);
 }
 
 enum { REP_BAD, REP_BACK, REP_GAP, REP_UNKNOWN, REP_LENGTH, REP_ERRFRAME };
