@@ -592,6 +592,20 @@ static void mu_wheels_absent_falls_back_to_mu_road_without_degrading(void **stat
     assert_int_equal(g.app.mu_fallback, 0);
 }
 
+/* 20 cycles on: the split-mu per-wheel values are used again (no fallback),
+ * State Run and every wheel's forces Valid. */
+static void expect_per_wheel_mu_back(void)
+{
+    fx_run(&g, 20);
+    fx_run_to_forces(&g);
+    check_mu(&g, 65536, 13107, 58982, 19661);
+    assert_int_equal(g.app.mu_fallback, 0);
+    assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
+    for (uint32_t w = 0; w < 4; w++) {
+        forces_valid(&g, w, 2);
+    }
+}
+
 static void mu_wheel_quality_invalid_falls_back_for_that_wheel(void **state)
 {
     (void)state;
@@ -619,14 +633,7 @@ static void mu_wheel_quality_invalid_falls_back_for_that_wheel(void **state)
     /* qualities back to Valid -> per-wheel values again, Run */
     g.v.qual_mu_wheel[1] = 3u;
     g.v.qual_mu_wheel[3] = 3u;
-    fx_run(&g, 20);
-    fx_run_to_forces(&g);
-    check_mu(&g, 65536, 13107, 58982, 19661);
-    assert_int_equal(g.app.mu_fallback, 0);
-    assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
-    for (uint32_t w = 0; w < 4; w++) {
-        forces_valid(&g, w, 2);
-    }
+    expect_per_wheel_mu_back();
 }
 
 static void mu_wheels_timeout_falls_back_within_three_periods(void **state)
@@ -665,14 +672,7 @@ static void mu_wheels_timeout_falls_back_within_three_periods(void **state)
     /* the message returns: the first frame re-synchronises, the second is
      * committed -> per-wheel values, Run, Status Valid */
     g.inputs_on = ALL_INPUTS;
-    fx_run(&g, 20);
-    fx_run_to_forces(&g);
-    check_mu(&g, 65536, 13107, 58982, 19661);
-    assert_int_equal(g.app.mu_fallback, 0);
-    assert_int_equal(g.app.state, TFM_APP_STATE_RUN);
-    for (uint32_t w = 0; w < 4; w++) {
-        forces_valid(&g, w, 2);
-    }
+    expect_per_wheel_mu_back();
 }
 
 static void mu_wheels_e2e_faults_refused_then_tripped(void **state)
