@@ -17,6 +17,88 @@ void hs_abs_params_default(hs_abs_params_t *p)
     p->fallback_peak_slip = 0.10;
     p->wheel_radius_m = 0.310;
     p->wheel_inertia_kgm2 = 1.1;
+    p->gma_enable = 1;
+    p->gma_split_ratio = 0.6;
+    p->gma_split_min_diff = 0.25;
+    p->gma_confirm_s = 0.020;
+    p->gma_dp0_bar = 0.0;
+    p->gma_dp_rate_bar_per_s = 10.0;
+    p->gma_dp_cap_bar = 180.0;
+    p->gma_dump_excess_bar = 20.0;
+    p->gma_model_build_bar_per_s = 800.0;
+    p->gma_model_dump_bar_per_s = 1500.0;
+    p->gma_model_max_bar = 180.0;
+    p->gma_brake_decel_mps2 = 1.0;
+}
+
+/* GMA split detection from the module's per-wheel limits (see hs_control.h):
+ * updates split_seen_s / gma_engaged / gma_high_side. */
+static void gma_detect(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_control_input_t *in,
+                       double dt_s)
+{
+    double sum[2] = {0.0, 0.0};
+    int n[2] = {0, 0};
+    for (int w = 0; w < HS_WHEELS; w++) {
+        if (in->estimate_valid[w] && in->fz_n[w] > 1.0) {
+            sum[w & 1] += in->max_fx_n[w] / in->fz_n[w];
+            n[w & 1]++;
+        }
+    }
+    int split = 0;
+    int high = 0;
+    if (n[0] > 0 && n[1] > 0) {
+        const double mu_l = sum[0] / n[0];
+        const double mu_r = sum[1] / n[1];
+        const double hi = fmax(mu_l, mu_r);
+        const double lo = fmin(mu_l, mu_r);
+        split = lo < p->gma_split_ratio * hi && hi - lo > p->gma_split_min_diff;
+        high = mu_r > mu_l;
+    }
+    if (s->gma_engaged) {
+        return; /* latched for the stop */
+    }
+    if (split && (s->split_seen_s <= 0.0 || high == s->gma_high_side)) {
+        s->gma_high_side = high;
+        s->split_seen_s += dt_s;
+    } else {
+        s->split_seen_s = 0.0;
+    }
+    if (p->gma_enable && s->split_seen_s >= p->gma_confirm_s - 1e-9) {
+        s->gma_engaged = 1;
+        s->gma_time_s = 0.0;
+    }
+}
+
+/* GMA front pressure-difference limit on the high-mu front wheel (see hs_control.h). */
+static void gma_limit_front(const hs_abs_params_t *p, const hs_abs_state_t *s, hs_valve_t valve[HS_WHEELS])
+{
+    const int hi = HS_FL + s->gma_high_side; /* HS_FL or HS_FR */
+    const int lo = hi ^ 1;
+    const double dp = s->model_bar[hi] - s->model_bar[lo];
+    const double cap = fmin(p->gma_dp0_bar + p->gma_dp_rate_bar_per_s * s->gma_time_s, p->gma_dp_cap_bar);
+    if (dp > cap + p->gma_dump_excess_bar) {
+        valve[hi] = HS_VALVE_DUMP;
+    } else if (valve[hi] == HS_VALVE_BUILD && dp >= cap) {
+        valve[hi] = HS_VALVE_HOLD;
+    }
+}
+
+/* GMA pressure model: integrates the issued commands while braking. */
+static void gma_model(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_valve_t valve[HS_WHEELS],
+                      double dt_s)
+{
+    const int braking = s->vehicle_decel_mps2 > p->gma_brake_decel_mps2 || s->active;
+    for (int w = 0; w < HS_WHEELS; w++) {
+        double m = s->model_bar[w];
+        if (!braking) {
+            m = 0.0;
+        } else if (valve[w] == HS_VALVE_BUILD) {
+            m += p->gma_model_build_bar_per_s * dt_s;
+        } else if (valve[w] == HS_VALVE_DUMP) {
+            m -= p->gma_model_dump_bar_per_s * dt_s;
+        }
+        s->model_bar[w] = fmin(fmax(m, 0.0), p->gma_model_max_bar);
+    }
 }
 
 void hs_abs_reset(hs_abs_state_t *s, const hs_control_input_t *in)
@@ -43,6 +125,8 @@ void hs_abs_step(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_control_i
         if (v_ref < p->abs_min_speed_mps) {
             valve[w] = HS_VALVE_BUILD;
             s->dumping[w] = 0;
+            s->gma_engaged = 0;
+            s->split_seen_s = 0.0;
             continue;
         }
         const double slip = (v_ref - vw) / fmax(v_ref, 1.0);
@@ -75,8 +159,10 @@ void hs_abs_step(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_control_i
         }
     }
     if (v_ref < p->abs_min_speed_mps) {
+        gma_model(p, s, valve, dt_s);
         return;
     }
+    gma_detect(p, s, in, dt_s);
     /* Rear axle select-low: both rear wheels follow the more cautious command
      * (DUMP > HOLD > BUILD), so the rear keeps its side force on split-mu. */
     const hs_valve_t rear = valve[HS_RL] > valve[HS_RR] ? valve[HS_RL] : valve[HS_RR];
@@ -86,12 +172,19 @@ void hs_abs_step(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_control_i
      * (not BUILD), the other builds only one period in four, limiting the
      * pressure difference rate and so the yaw moment on split-mu. */
     s->yaw_delay_phase = (s->yaw_delay_phase + 1u) & 3u;
-    for (int w = HS_FL; w <= HS_FR; w++) {
-        const int other = w ^ 1;
-        if (valve[w] == HS_VALVE_BUILD && valve[other] != HS_VALVE_BUILD && s->yaw_delay_phase != 0u) {
-            valve[w] = HS_VALVE_HOLD;
+    if (s->gma_engaged) {
+        /* split friction: the GMA pressure-difference limit replaces the delay */
+        gma_limit_front(p, s, valve);
+        s->gma_time_s += dt_s;
+    } else {
+        for (int w = HS_FL; w <= HS_FR; w++) {
+            const int other = w ^ 1;
+            if (valve[w] == HS_VALVE_BUILD && valve[other] != HS_VALVE_BUILD && s->yaw_delay_phase != 0u) {
+                valve[w] = HS_VALVE_HOLD;
+            }
         }
     }
+    gma_model(p, s, valve, dt_s);
 }
 
 void hs_tcs_params_default(hs_tcs_params_t *p)

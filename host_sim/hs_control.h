@@ -21,9 +21,34 @@
  *   HOLD  when s > s* (1 - band), or while the wheel re-accelerates after a dump
  *   BUILD otherwise (pressure follows the driver's demand).
  *   Below `abs_min_speed_mps` the ABS lets the driver brake (BUILD).
- *   Rear axle select-low (both rear wheels take the more cautious command);
+ *   Rear axle select-low (both rear wheels take the more cautious command, so
+ *   both get the pressure of the wheel that needs less);
  *   front yaw-moment build-up delay (the high-mu front wheel builds one period
  *   in four while the other front wheel regulates).
+ *
+ * Yaw-moment mitigation (GMA, "Giermomentaufbauverzoegerung", Bosch 2006,
+ * ABS chapter "yaw moment build-up delay"), engaged only on split friction:
+ *   side friction  mu_side = mean over the valid wheels of that side of
+ *                  max_fx_n / fz_n (the module's per-wheel limits)
+ *   split detected when min(mu_L, mu_R) < gma_split_ratio max(mu_L, mu_R)
+ *                  and max - min > gma_split_min_diff, for gma_confirm_s in a
+ *                  row (above abs_min_speed_mps). Once engaged it stays
+ *                  engaged until the ABS resets or the speed falls below
+ *                  abs_min_speed_mps. On uniform friction it never engages
+ *                  and the ABS is exactly the one above.
+ *   pressure model the controller integrates the valve commands it issues
+ *                  (BUILD +gma_model_build_bar_per_s, DUMP
+ *                  -gma_model_dump_bar_per_s, clamped to [0, gma_model_max_bar])
+ *                  while braking is detected (vehicle deceleration above
+ *                  gma_brake_decel_mps2; below it the model is reset to 0).
+ *   front limit    with t = time since engagement, the front pressure
+ *                  difference cap is dp_max(t) = min(gma_dp0_bar +
+ *                  gma_dp_rate_bar_per_s t, gma_dp_cap_bar); the high-mu
+ *                  front wheel's BUILD becomes HOLD when p_high - p_low >=
+ *                  dp_max(t), and its command becomes DUMP when p_high -
+ *                  p_low > dp_max(t) + gma_dump_excess_bar (the low-mu wheel
+ *                  dumped). While engaged this replaces the 1-in-4 delay.
+ *   rear           select-low as above (always on).
  *
  * TCS: drive torque reduction to the module's driving peak slip target on the
  * driven wheels (a PI on the larger driven-wheel slip excess), ramping back to
@@ -56,6 +81,19 @@ typedef struct {
     double fallback_peak_slip;     /**< target when the module's estimate is invalid */
     double wheel_radius_m;
     double wheel_inertia_kgm2;
+    /* yaw-moment mitigation (GMA), see the file comment */
+    int gma_enable;                /**< 1: mitigation may engage on split friction (default 1) */
+    double gma_split_ratio;        /**< engage when mu_low < ratio * mu_high (0.6) */
+    double gma_split_min_diff;     /**< and mu_high - mu_low > this (0.25, dimensionless mu) */
+    double gma_confirm_s;          /**< split seen this long in a row before engaging (0.020 s) */
+    double gma_dp0_bar;            /**< front pressure difference allowed at engagement (bar) */
+    double gma_dp_rate_bar_per_s;  /**< rise rate of the allowed front difference (bar/s) */
+    double gma_dp_cap_bar;         /**< largest allowed front difference (bar) */
+    double gma_dump_excess_bar;    /**< high-mu front wheel dumps when the difference exceeds the cap by this (bar) */
+    double gma_model_build_bar_per_s; /**< pressure model: rise rate on BUILD (the actuator's nominal, bar/s) */
+    double gma_model_dump_bar_per_s;  /**< pressure model: fall rate on DUMP (bar/s) */
+    double gma_model_max_bar;      /**< pressure model: upper clamp (bar) */
+    double gma_brake_decel_mps2;   /**< braking detected (model runs) above this vehicle deceleration */
 } hs_abs_params_t;
 
 typedef struct {
@@ -65,6 +103,11 @@ typedef struct {
     unsigned yaw_delay_phase;      /**< 0..3: period counter of the front yaw-moment delay */
     double prev_vehicle_speed_mps;
     double vehicle_decel_mps2;     /**< low-passed (10 ms) deceleration of the speed reference, > 0 braking */
+    double model_bar[HS_WHEELS];   /**< GMA pressure model of each channel (bar) */
+    double split_seen_s;           /**< GMA: how long the split condition has held in a row (s) */
+    double gma_time_s;             /**< GMA: time since engagement (s) */
+    int gma_engaged;               /**< GMA: yaw-moment mitigation engaged */
+    int gma_high_side;             /**< GMA: 0 left (FL/RL) or 1 right (FR/RR) has the higher friction */
 } hs_abs_state_t;
 
 void hs_abs_params_default(hs_abs_params_t *p);
