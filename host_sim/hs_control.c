@@ -23,12 +23,13 @@ void hs_abs_params_default(hs_abs_params_t *p)
     p->gma_confirm_s = 0.020;
     p->gma_dp0_bar = 0.0;
     p->gma_dp_rate_bar_per_s = 10.0;
-    p->gma_dp_cap_bar = 180.0;
+    p->gma_dp_cap_bar = 30.0;
     p->gma_dump_excess_bar = 20.0;
     p->gma_model_build_bar_per_s = 800.0;
     p->gma_model_dump_bar_per_s = 1500.0;
     p->gma_model_max_bar = 180.0;
     p->gma_brake_decel_mps2 = 1.0;
+    p->gma_low_speed = 1;
 }
 
 /* GMA split detection from the module's per-wheel limits (see hs_control.h):
@@ -125,8 +126,6 @@ void hs_abs_step(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_control_i
         if (v_ref < p->abs_min_speed_mps) {
             valve[w] = HS_VALVE_BUILD;
             s->dumping[w] = 0;
-            s->gma_engaged = 0;
-            s->split_seen_s = 0.0;
             continue;
         }
         const double slip = (v_ref - vw) / fmax(v_ref, 1.0);
@@ -159,6 +158,18 @@ void hs_abs_step(const hs_abs_params_t *p, hs_abs_state_t *s, const hs_control_i
         }
     }
     if (v_ref < p->abs_min_speed_mps) {
+        /* the driver brakes; an engaged mitigation keeps the high-mu front
+         * wheel and the rear axle at their pressure (no build) to the end of
+         * the stop (gma_low_speed): without it the high side locks at full
+         * pressure and the yaw moment returns in the last metres */
+        s->split_seen_s = 0.0;
+        if (s->gma_engaged && p->gma_low_speed && s->vehicle_decel_mps2 > p->gma_brake_decel_mps2) {
+            valve[HS_FL + s->gma_high_side] = HS_VALVE_HOLD;
+            valve[HS_RL] = HS_VALVE_HOLD;
+            valve[HS_RR] = HS_VALVE_HOLD;
+        } else {
+            s->gma_engaged = 0;
+        }
         gma_model(p, s, valve, dt_s);
         return;
     }

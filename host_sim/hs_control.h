@@ -33,8 +33,9 @@
  *   split detected when min(mu_L, mu_R) < gma_split_ratio max(mu_L, mu_R)
  *                  and max - min > gma_split_min_diff, for gma_confirm_s in a
  *                  row (above abs_min_speed_mps). Once engaged it stays
- *                  engaged until the ABS resets or the speed falls below
- *                  abs_min_speed_mps. On uniform friction it never engages
+ *                  engaged until the ABS resets or, below abs_min_speed_mps,
+ *                  braking is no longer detected (or at once there if
+ *                  gma_low_speed = 0). On uniform friction it never engages
  *                  and the ABS is exactly the one above.
  *   pressure model the controller integrates the valve commands it issues
  *                  (BUILD +gma_model_build_bar_per_s, DUMP
@@ -48,6 +49,9 @@
  *                  dp_max(t), and its command becomes DUMP when p_high -
  *                  p_low > dp_max(t) + gma_dump_excess_bar (the low-mu wheel
  *                  dumped). While engaged this replaces the 1-in-4 delay.
+ *   low speed      below abs_min_speed_mps the driver brakes, except that
+ *                  an engaged mitigation (gma_low_speed) holds the high-mu
+ *                  front wheel and the rear axle (no build) to the stop.
  *   rear           select-low as above (always on).
  *
  * TCS: drive torque reduction to the module's driving peak slip target on the
@@ -94,6 +98,9 @@ typedef struct {
     double gma_model_dump_bar_per_s;  /**< pressure model: fall rate on DUMP (bar/s) */
     double gma_model_max_bar;      /**< pressure model: upper clamp (bar) */
     double gma_brake_decel_mps2;   /**< braking detected (model runs) above this vehicle deceleration */
+    int gma_low_speed;             /**< 1: once engaged, below abs_min_speed_mps (while braking is
+                                        detected) the high-mu front wheel and the rear axle hold their
+                                        pressure (no build; default 1); 0: disengage there */
 } hs_abs_params_t;
 
 typedef struct {

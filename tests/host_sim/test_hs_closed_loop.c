@@ -150,7 +150,11 @@ static void split_mu_per_wheel_friction_shortens_the_stop(void **state)
                   per_wheel.stop_distance_m, vehicle.stop_distance_m, per_wheel.mu_g_bound_m,
                   per_wheel.max_lock_time_s, per_wheel.yaw_rate_dev_moving_max_rps);
     assert_true(per_wheel.stop_distance_m > 0.0 && vehicle.stop_distance_m > 0.0);
-    assert_true(per_wheel.stop_distance_m < 0.8 * vehicle.stop_distance_m);
+    /* the ABS's yaw-moment mitigation (hs_control.h, GMA) trades stop
+     * distance for yaw: 57.95 m / yaw dev 0.456 rad/s without it, 75.28 m /
+     * 0.148 rad/s with it (dp rate 10 bar/s, cap 30 bar) */
+    assert_true(per_wheel.stop_distance_m < 0.9 * vehicle.stop_distance_m);
+    assert_true(per_wheel.yaw_rate_dev_moving_max_rps < 0.25);
     assert_true(per_wheel.max_lock_time_s <= 0.150);
     assert_true(vehicle.max_lock_time_s <= 0.150);
 }

@@ -124,10 +124,34 @@ static void gma_engages_on_split_friction_after_the_confirm_time(void **state)
     p.gma_enable = 0;
     (void)run(&p, &s, 25.0, 200, slip, 1.0, 0.2, v, 1);
     assert_int_equal(s.gma_engaged, 0);
-    /* below abs_min_speed_mps it disengages */
+    /* below abs_min_speed_mps, while braking: stays engaged and holds the
+     * high-mu front wheel and the rear axle (gma_low_speed), the low-mu
+     * front wheel follows the driver */
     p.gma_enable = 1;
-    (void)run(&p, &s, 2.2, 60, slip, 1.0, 0.2, v, 1);
+    vr = run(&p, &s, 2.2, 60, slip, 1.0, 0.2, v, 1);
+    assert_true(vr < p.abs_min_speed_mps);
+    assert_int_equal(s.gma_engaged, 1);
+    assert_int_equal(v[HS_FL], HS_VALVE_HOLD);
+    assert_int_equal(v[HS_FR], HS_VALVE_BUILD);
+    assert_int_equal(v[HS_RL], HS_VALVE_HOLD);
+    assert_int_equal(v[HS_RR], HS_VALVE_HOLD);
+    /* braking no longer detected (constant speed): disengages, all BUILD */
+    make_input(&in, vr, slip, 1.0, 0.2);
+    for (int k = 0; k < 50; k++) {
+        hs_abs_step(&p, &s, &in, DT, v);
+    }
     assert_int_equal(s.gma_engaged, 0);
+    for (int w = 0; w < HS_WHEELS; w++) {
+        assert_int_equal(v[w], HS_VALVE_BUILD);
+    }
+    /* gma_low_speed = 0: disengages there at once */
+    p.gma_low_speed = 0;
+    vr = run(&p, &s, 2.2, 60, slip, 1.0, 0.2, v, 1);
+    assert_true(vr < p.abs_min_speed_mps);
+    assert_int_equal(s.gma_engaged, 0);
+    for (int w = 0; w < HS_WHEELS; w++) {
+        assert_int_equal(v[w], HS_VALVE_BUILD);
+    }
 }
 
 /* Rear select-low: the rear wheels always share the more cautious command. */
