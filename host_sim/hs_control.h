@@ -41,7 +41,10 @@
  *                  (BUILD +gma_model_build_bar_per_s, DUMP
  *                  -gma_model_dump_bar_per_s, clamped to [0, gma_model_max_bar])
  *                  while braking is detected (vehicle deceleration above
- *                  gma_brake_decel_mps2; below it the model is reset to 0).
+ *                  gma_brake_decel_mps2, or once the ABS has intervened in
+ *                  this stop; otherwise the model is reset to 0). The inputs
+ *                  carry no driver demand, so on the high side the model may
+ *                  exceed the real pressure (the limit is then conservative).
  *   front limit    with t = time since engagement, the front pressure
  *                  difference cap is dp_max(t) = min(gma_dp0_bar +
  *                  gma_dp_rate_bar_per_s t, gma_dp_cap_bar); the high-mu
@@ -90,14 +93,14 @@ typedef struct {
     double gma_split_ratio;        /**< engage when mu_low < ratio * mu_high (0.6) */
     double gma_split_min_diff;     /**< and mu_high - mu_low > this (0.25, dimensionless mu) */
     double gma_confirm_s;          /**< split seen this long in a row before engaging (0.020 s) */
-    double gma_dp0_bar;            /**< front pressure difference allowed at engagement (bar) */
-    double gma_dp_rate_bar_per_s;  /**< rise rate of the allowed front difference (bar/s) */
-    double gma_dp_cap_bar;         /**< largest allowed front difference (bar) */
-    double gma_dump_excess_bar;    /**< high-mu front wheel dumps when the difference exceeds the cap by this (bar) */
-    double gma_model_build_bar_per_s; /**< pressure model: rise rate on BUILD (the actuator's nominal, bar/s) */
-    double gma_model_dump_bar_per_s;  /**< pressure model: fall rate on DUMP (bar/s) */
-    double gma_model_max_bar;      /**< pressure model: upper clamp (bar) */
-    double gma_brake_decel_mps2;   /**< braking detected (model runs) above this vehicle deceleration */
+    double gma_dp0_bar;            /**< front pressure difference allowed at engagement (0 bar) */
+    double gma_dp_rate_bar_per_s;  /**< rise rate of the allowed front difference (10 bar/s) */
+    double gma_dp_cap_bar;         /**< largest allowed front difference (30 bar) */
+    double gma_dump_excess_bar;    /**< high-mu front wheel dumps when the difference exceeds the cap by this (20 bar) */
+    double gma_model_build_bar_per_s; /**< pressure model: rise rate on BUILD (the actuator's nominal, 800 bar/s) */
+    double gma_model_dump_bar_per_s;  /**< pressure model: fall rate on DUMP (1500 bar/s) */
+    double gma_model_max_bar;      /**< pressure model: upper clamp (180 bar) */
+    double gma_brake_decel_mps2;   /**< braking detected (model runs) above this vehicle deceleration (1.0 m/s^2) */
     int gma_low_speed;             /**< 1: once engaged, below abs_min_speed_mps (while braking is
                                         detected) the high-mu front wheel and the rear axle hold their
                                         pressure (no build; default 1); 0: disengage there */
