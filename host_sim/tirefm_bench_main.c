@@ -257,15 +257,23 @@ static void finish_loop(loop_result_t *r, uint32_t *lat, uint64_t n)
     r->max_us = (n > 0u) ? lat[n - 1u] / 1000.0 : 0.0;
 }
 
+/* Both loops: the app initialized, n = seconds x 1 kHz wake-ups and the
+ * latency array for them (NULL if the app or the allocation fails). */
+static uint32_t *loop_setup(tfm_app_t *app, double seconds, uint64_t *n)
+{
+    if (app_init(app) != 0) {
+        return NULL;
+    }
+    *n = (uint64_t)(seconds * 1000.0);
+    return malloc(*n * sizeof(uint32_t));
+}
+
 /* absolute deadlines on a 1 ms grid; late wake-ups skip passed deadlines */
 static int loop_abs(double seconds, loop_result_t *r)
 {
     static tfm_app_t app;
-    if (app_init(&app) != 0) {
-        return -1;
-    }
-    const uint64_t n = (uint64_t)(seconds * 1000.0);
-    uint32_t *lat = malloc(n * sizeof *lat);
+    uint64_t n = 0u;
+    uint32_t *lat = loop_setup(&app, seconds, &n);
     if (lat == NULL) {
         return -1;
     }
@@ -297,11 +305,8 @@ static int loop_abs(double seconds, loop_result_t *r)
 static int loop_rel(double seconds, loop_result_t *r)
 {
     static tfm_app_t app;
-    if (app_init(&app) != 0) {
-        return -1;
-    }
-    const uint64_t n = (uint64_t)(seconds * 1000.0);
-    uint32_t *lat = malloc(n * sizeof *lat);
+    uint64_t n = 0u;
+    uint32_t *lat = loop_setup(&app, seconds, &n);
     if (lat == NULL) {
         return -1;
     }
