@@ -393,7 +393,7 @@ COV_GATE_FILES := core/tfm_crc32.c core/tfm_fixp.c core/tfm_interp.c core/tfm_bl
     core/tfm_estimator_curve.c \
     core/tfm_estimator_dugoff.c core/tfm_estimator_ellipse.c core/tfm_estimator_gim.c \
     core/tfm_estimator_slip.c core/tfm_estimator.c core/tfm_estimator_tables.c \
-    core/tfm_estimator_priv.h
+    core/tfm_estimator_priv.h core/tfm_interp_prelookup.h
 coverage: deps-test deps-cov $(COV_TESTS)
 	@scripts/coverage.sh $(BUILD) $(COV_TESTS)
 test-coverage: deps-test deps-cov $(COV_TESTS)

@@ -24,6 +24,7 @@
 
 #include "tfm_estimator.h"
 #include "tfm_estimator_priv.h"
+#include "tfm_interp_prelookup.h"
 
 #define NEED_ALWAYS ((uint32_t)TFM_IN_OMEGA | (uint32_t)TFM_IN_FZ | (uint32_t)TFM_IN_CAMBER | \
                      (uint32_t)TFM_IN_PRESSURE | (uint32_t)TFM_IN_MU_ROAD)
@@ -231,12 +232,15 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     uint32_t keep = 0u - ok; /* all ones if the outputs are valid */
 
     /* ---- table parameters at (Fz, mu_road, pressure) ---- */
-    tfm_prelookup_t pl = tfm_prelookup(&set->axis[TFM_EST_AXIS_LOAD],
-                                       est_shift_cal(fz, set->axis_shift[TFM_EST_AXIS_LOAD]));
-    tfm_prelookup_t pm = tfm_prelookup(&set->axis[TFM_EST_AXIS_MU],
-                                       est_shift_cal(mu_road, set->axis_shift[TFM_EST_AXIS_MU]));
-    tfm_prelookup_t pp = tfm_prelookup(&set->axis[TFM_EST_AXIS_PRESSURE],
-                                       est_shift_cal(press, set->axis_shift[TFM_EST_AXIS_PRESSURE]));
+    tfm_prelookup_t pl;
+    tfm_prelookup_t pm;
+    tfm_prelookup_t pp;
+    tfm_prelookup_into(&set->axis[TFM_EST_AXIS_LOAD],
+                       est_shift_cal(fz, set->axis_shift[TFM_EST_AXIS_LOAD]), &pl);
+    tfm_prelookup_into(&set->axis[TFM_EST_AXIS_MU],
+                       est_shift_cal(mu_road, set->axis_shift[TFM_EST_AXIS_MU]), &pm);
+    tfm_prelookup_into(&set->axis[TFM_EST_AXIS_PRESSURE],
+                       est_shift_cal(press, set->axis_shift[TFM_EST_AXIS_PRESSURE]), &pp);
     status |= (uint32_t)TFM_ST_TABLE_EDGE &
               (0u - (uint32_t)((pl.clamped | pm.clamped | pp.clamped) != 0u));
     tfm_est_scalars(set, &pl, &pm, &pp, raw);

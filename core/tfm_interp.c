@@ -33,107 +33,12 @@
  * exactly.  No signed overflow, no shift of a negative value.
  */
 #include "tfm_interp.h"
-
-/* ---- branch-free helpers (ternaries that compile to IT blocks on Thumb-2;
- *      checked in the disassembly of the m4 build) -------------------------- */
-
-/** all ones if cond != 0 (cond is 0 or 1) */
-static inline uint32_t min_u32(uint32_t a, uint32_t b)
-{
-    return (a < b) ? a : b;
-}
-
-static inline uint32_t max_u32(uint32_t a, uint32_t b)
-{
-    return (a > b) ? a : b;
-}
-
-static inline int32_t min_s32(int32_t a, int32_t b)
-{
-    return (a < b) ? a : b;
-}
-
-static inline int32_t max_s32(int32_t a, int32_t b)
-{
-    return (a > b) ? a : b;
-}
-
-/**
- * Fraction round(rem * 2^16 / d) in UQ0.16, 0..65536.
- * For a valid axis rem is 0..d and d 1..TFM_AXIS_MAX_INTERVAL, so
- * rem * 2^16 + d/2 < 2^32.  For an invalid axis the guards keep the result
- * defined (the callers force d >= 1; fraction <= 65536), though meaningless.
- */
-static inline uint32_t cell_fraction(uint32_t rem, uint32_t d)
-{
-    /* d >= 1 here: both paths of tfm_prelookup guard it */
-    uint32_t f = ((rem << 16) + (d >> 1)) / d;
-    return min_u32(f, TFM_FRACTION_ONE);
-}
+#include "tfm_interp_prelookup.h"
 
 tfm_prelookup_t tfm_prelookup(const tfm_axis_t *axis, int32_t x)
 {
-    const int32_t *bp = axis->breakpoints;
-    /* length < 2 is treated as 2 so that n - 2 cannot wrap; every read below
-     * is inside bp[0 .. n-1] */
-    uint32_t n = max_u32(axis->length, 2u);
-    uint32_t last_cell = n - 2u;
-    int32_t lo = bp[0];
-    int32_t hi = bp[n - 1u];
-
-    /* clamp and flag (written as independent selects: merging them into
-     * one if/else lets gcc emit a branch) */
-    uint32_t is_low = (uint32_t)(x < lo);
-    uint32_t is_high = (uint32_t)(x > hi);
-    int32_t xc = min_s32(max_s32(x, lo), hi);
-    uint32_t clamped = is_low | (is_high << 1);
-    uint32_t index;
-    uint32_t d;   /* cell width, raw axis units */
-    uint32_t rem; /* xc - bp[index], raw axis units */
-
-    if (axis->uniform != 0u) {
-        /* constant-time index: (xc - bp0) / interval (one 32-bit UDIV);
-         * the remainder by MLS reuses the same interval */
-        d = max_u32((uint32_t)bp[1] - (uint32_t)lo, 1u);
-        uint32_t off = (uint32_t)xc - (uint32_t)lo;
-        index = min_u32(off / d, last_cell);
-        rem = off - (index * d);
-    } else {
-        /* Branch-free binary search ("lower bound" with a shrinking window),
-         * exactly TFM_AXIS_SEARCH_STEPS steps.  Invariant: bp[base] <= xc and
-         * the answer (largest cell i in 0..n-2 with bp[i] <= xc) is in
-         * [base, base+len-1].  The window starts as the n-1 cells, so
-         * xc == bp[n-1] lands in cell n-2 with no final clamp.
-         * 63 -> 32 -> 16 -> 8 -> 4 -> 2 -> 1 takes 6 halvings; for a shorter
-         * axis the window reaches 1 earlier and the remaining steps have
-         * half = 0 (no-ops).  Reads stay at base + half <= base + len - 1
-         * <= n - 2. */
-        uint32_t base = 0u;
-        uint32_t len = n - 1u;
-        uint32_t half;
-#define TFM_SEARCH_STEP()                                   \
-        half = len >> 1;                                    \
-        base += (bp[base + half] <= xc) ? half : 0u;        \
-        len -= half
-        TFM_SEARCH_STEP(); /* 1 */
-        TFM_SEARCH_STEP(); /* 2 */
-        TFM_SEARCH_STEP(); /* 3 */
-        TFM_SEARCH_STEP(); /* 4 */
-        TFM_SEARCH_STEP(); /* 5 */
-        /* 6 = TFM_AXIS_SEARCH_STEPS (the window size is not needed after it) */
-        half = len >> 1;
-        base += (bp[base + half] <= xc) ? half : 0u;
-#undef TFM_SEARCH_STEP
-        index = base;
-        uint32_t b0 = (uint32_t)bp[index];
-        d = max_u32((uint32_t)bp[index + 1u] - b0, 1u); /* >= 1 for a valid axis */
-        rem = (uint32_t)xc - b0;
-    }
-
     tfm_prelookup_t r;
-    r.index = index;
-    r.fraction = cell_fraction(rem, d);
-    r.clamped = clamped;
+    tfm_prelookup_into(axis, x, &r);
     return r;
 }
 
