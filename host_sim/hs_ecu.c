@@ -69,7 +69,7 @@ int hs_ecu_init_remote(hs_ecu_t *e, const char *iface, char *err, size_t err_siz
     return 0;
 }
 
-int hs_ecu_init(hs_ecu_t *e, const uint8_t *blob, size_t blob_size, int model,
+int hs_ecu_init(hs_ecu_t *e, const uint8_t *blob, size_t blob_size, int model, int combine,
                 const hs_vehicle_params_t *veh, char *err, size_t err_size)
 {
     memset(e, 0, sizeof *e);
@@ -87,6 +87,9 @@ int hs_ecu_init(hs_ecu_t *e, const uint8_t *blob, size_t blob_size, int model,
     tfm_app_default_config(&cfg);
     if (model >= 0) {
         cfg.estimator.model = (uint32_t)model;
+    }
+    if (combine >= 0) {
+        cfg.estimator.combine = (uint32_t)combine;
     }
     /* the ECU is configured for the simulated car's geometry (wheel positions
      * from the CG, Q16.16 m), as a real ECU is for its vehicle */

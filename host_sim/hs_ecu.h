@@ -47,10 +47,12 @@ typedef struct {
 } hs_ecu_t;
 
 /** Initialize the in-process ECU on a blob (bytes must outlive the ECU) with
- *  estimator model `model` (tfm_est_model_t, or -1 for the default), configured
- *  with the wheel positions of the simulated vehicle.
+ *  estimator model `model` (tfm_est_model_t, or -1 for the default) and
+ *  combined-slip form `combine` (tfm_est_combine_t, or -1 for the default:
+ *  the friction ellipse), configured with the wheel positions of the
+ *  simulated vehicle.
  *  Returns 0, or -1 with a message in err. */
-int hs_ecu_init(hs_ecu_t *ecu, const uint8_t *blob, size_t blob_size, int model,
+int hs_ecu_init(hs_ecu_t *ecu, const uint8_t *blob, size_t blob_size, int model, int combine,
                 const hs_vehicle_params_t *veh, char *err, size_t err_size);
 
 /** Link to an ECU running elsewhere on CAN interface `iface` (real time).

@@ -34,7 +34,8 @@ const char *hs_sim_csv_header(void)
            "fy_est_fl_n,fy_est_fr_n,fy_est_rl_n,fy_est_rr_n,"
            "utilization_fl,utilization_fr,utilization_rl,utilization_rr,"
            "target_slip_fl,target_slip_fr,target_slip_rl,target_slip_rr,"
-           "mu_fl,mu_fr,mu_rl,mu_rr";
+           "mu_fl,mu_fr,mu_rl,mu_rr,"
+           "slip_angle_fl_rad,slip_angle_fr_rad,slip_angle_rl_rad,slip_angle_rr_rad";
 }
 
 typedef struct {
@@ -68,6 +69,7 @@ static void write_csv_row(FILE *f, const hs_vehicle_state_t *s,
         fprintf(f, ",%.4f", est->valid[w] ? target : NAN);
     }
     for (int w = 0; w < HS_WHEELS; w++) fprintf(f, ",%.3f", truth->tire_in[w].road_mu);
+    for (int w = 0; w < HS_WHEELS; w++) fprintf(f, ",%.5f", truth->tire_in[w].slip_angle_rad);
     fputc('\n', f);
 }
 
@@ -290,7 +292,12 @@ int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
             res->fx_rms_n[w] = sqrt(fx_sq[w] / (double)est_n[w]);
             res->fy_rms_n[w] = sqrt(fy_sq[w] / (double)est_n[w]);
             const double mufz = mufz_sum[w] / (double)est_n[w];
+            res->mufz_mean_n[w] = mufz;
             if (mufz > 0.0) {
+                res->fx_rms_pct_wheel[w] = 100.0 * res->fx_rms_n[w] / mufz;
+                res->fx_max_pct_wheel[w] = 100.0 * res->fx_max_n[w] / mufz;
+                res->fy_rms_pct_wheel[w] = 100.0 * res->fy_rms_n[w] / mufz;
+                res->fy_max_pct_wheel[w] = 100.0 * res->fy_max_n[w] / mufz;
                 res->fx_rms_pct_mufz = fmax(res->fx_rms_pct_mufz, 100.0 * res->fx_rms_n[w] / mufz);
                 res->fy_rms_pct_mufz = fmax(res->fy_rms_pct_mufz, 100.0 * res->fy_rms_n[w] / mufz);
                 if (al_n[w] > 0) {

@@ -18,7 +18,9 @@
  * v0^2 / (2 mu g) (mu = mean road friction under the wheels at the start) and,
  * when the caller runs it, a locked-wheel reference; mean and peak braking
  * (or driving) slip while |vx| > 2 m/s; estimator error against truth
- * (RMS and max of Fx and Fy per wheel, in N and in % of mu Fz, over the
+ * (RMS and max of Fx and Fy per wheel, in N and in % of the wheel's mean
+ * mu Fz, mu being the road friction under that wheel (on split-mu the low
+ * side is measured against its own 0.2 Fz, not the vehicle's), over the
  * periods where the estimate is valid and |vx| > 2 m/s; also "aligned":
  * against the truth of the period whose wheel-speed sample the estimate was
  * computed from, which removes the 10 ms frame schedule's latency and leaves
@@ -101,6 +103,9 @@ typedef struct {
     double mean_slip, peak_slip;          /**< braking runs: |kappa| of braked wheels; TCS: driven wheels */
     double fx_rms_n[HS_WHEELS], fx_max_n[HS_WHEELS];
     double fy_rms_n[HS_WHEELS], fy_max_n[HS_WHEELS];
+    double mufz_mean_n[HS_WHEELS];        /**< mean of the wheel's own road mu x Fz over the error statistics */
+    double fx_rms_pct_wheel[HS_WHEELS], fx_max_pct_wheel[HS_WHEELS]; /**< fx_rms_n, fx_max_n in % of mufz_mean_n */
+    double fy_rms_pct_wheel[HS_WHEELS], fy_max_pct_wheel[HS_WHEELS];
     double fx_rms_pct_mufz;               /**< worst wheel, % of mean mu Fz */
     double fy_rms_pct_mufz;
     double fx_rms_aligned_pct_mufz;       /**< the same against the truth at the estimate's sample time (bus latency removed) */

@@ -34,6 +34,10 @@ static const char USAGE[] =
     "  --tire FILE     truth tire file (default lut_gen/tires/p205-55r16.tire)\n"
     "  --model M       estimator model: dugoff (default), gim or table\n"
     "                  e.g. --model gim\n"
+    "  --combine C     combined slip of the estimator: ellipse (default: pure-slip\n"
+    "                  forces scaled onto the friction ellipse) or native (the\n"
+    "                  model's own combined-slip form, then the ellipse bound)\n"
+    "                  e.g. --combine native host_sim/scenarios/split_mu_braking.scn\n"
     "  --pressure KPA  tire pressure of the truth tire and the sensors (default 240)\n"
     "  --no-plots      skip gnuplot\n"
     "  --no-reference  skip the locked-wheel reference run\n"
@@ -46,7 +50,7 @@ static const char USAGE[] =
     "                  model and print its estimation error\n"
     "  --log           also write OUT/NAME.log, a candump log of every CAN frame\n"
     "  --if IFACE      run on a real CAN interface in real time, with the ECU as\n"
-    "                  another process (tirefm_ecu --if IFACE); --tables/--model\n"
+    "                  another process (tirefm_ecu --if IFACE); --tables/--model/--combine\n"
     "                  then belong to that process\n"
     "                  e.g. tirefm_ecu --if vcan0 & tirefm_sim --if vcan0 dry_braking.scn\n"
     "  --help          this text\n"
@@ -58,6 +62,7 @@ typedef struct {
     const char *tables;
     const char *tire;
     int model;
+    int combine;                 /**< tfm_est_combine_t */
     double pressure_kpa;
     int plots;
     int log;
@@ -174,9 +179,20 @@ static const char *model_name(int m)
     return m == 1 ? "gim" : (m == 2 ? "table" : "dugoff");
 }
 
+static const char *combine_name(int c)
+{
+    return c == 1 ? "native" : "ellipse";
+}
+
+/* ", \"KEY\": [a, b, c, d]" */
+static void json_wheels(FILE *f, const char *key, const double v[HS_WHEELS])
+{
+    fprintf(f, ", \"%s\": [%.2f, %.2f, %.2f, %.2f]", key, v[0], v[1], v[2], v[3]);
+}
+
 int main(int argc, char **argv)
 {
-    options_t o = {"build/run", NULL, "lut_gen/tires/p205-55r16.tire", 0, 240.0, 1, 0, NULL, 0, 1, 5, 0};
+    options_t o = {"build/run", NULL, "lut_gen/tires/p205-55r16.tire", 0, 0, 240.0, 1, 0, NULL, 0, 1, 5, 0};
     int first = argc;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -201,6 +217,13 @@ int main(int argc, char **argv)
             o.model = strcmp(m, "dugoff") == 0 ? 0 : strcmp(m, "gim") == 0 ? 1 : strcmp(m, "table") == 0 ? 2 : -1;
             if (o.model < 0) {
                 fprintf(stderr, "tirefm_sim: --model: `%s` is not dugoff, gim or table\n", m);
+                return 2;
+            }
+        } else if (strcmp(a, "--combine") == 0 && i + 1 < argc) {
+            const char *c = argv[++i];
+            o.combine = strcmp(c, "ellipse") == 0 ? 0 : strcmp(c, "native") == 0 ? 1 : -1;
+            if (o.combine < 0) {
+                fprintf(stderr, "tirefm_sim: --combine: `%s` is not ellipse or native\n", c);
                 return 2;
             }
         } else if (strcmp(a, "--if") == 0 && i + 1 < argc) {
@@ -267,13 +290,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "tirefm_sim: cannot write %s: %s\n", path, strerror(errno));
         return 2;
     }
-    fprintf(json, "{\"model\": \"%s\", \"tire\": \"%s\", \"scenarios\": [", model_name(o.model), o.tire);
+    fprintf(json, "{\"model\": \"%s\", \"combine\": \"%s\", \"tire\": \"%s\", \"scenarios\": [", model_name(o.model),
+            combine_name(o.combine), o.tire);
 
     if (o.iface != NULL) {
         printf("tirefm_sim: truth tire %s at %.0f kPa, ECU in the loop on %s (real time)\n\n", o.tire, o.pressure_kpa, o.iface);
     } else {
-        printf("tirefm_sim: truth tire %s at %.0f kPa, estimator model %s, ECU in the loop over CAN (virtual bus, virtual time)\n\n",
-               o.tire, o.pressure_kpa, model_name(o.model));
+        printf("tirefm_sim: truth tire %s at %.0f kPa, estimator model %s (%s combined slip), ECU in the loop over CAN (virtual bus, virtual time)\n\n",
+               o.tire, o.pressure_kpa, model_name(o.model), combine_name(o.combine));
     }
     printf("%-20s %8s %7s %8s %8s %6s %6s %6s %6s %7s %7s %7s %6s %5s\n", "scenario", "stop_m", "stop_s",
            "locked_m", "mu_g_m", "vs_mug", "slip", "peak", "lock_s", "Fx_rms%", "Fx_al%", "Fy_rms%", "yaw", "ok");
@@ -288,7 +312,7 @@ int main(int argc, char **argv)
         }
         hs_ecu_close(&ecu);
         const int link_rc = o.iface != NULL ? hs_ecu_init_remote(&ecu, o.iface, err, sizeof err)
-                                            : hs_ecu_init(&ecu, blob, blob_size, o.model, &veh, err, sizeof err);
+                                            : hs_ecu_init(&ecu, blob, blob_size, o.model, o.combine, &veh, err, sizeof err);
         if (link_rc != 0) {
             fprintf(stderr, "tirefm_sim: %s\n", err);
             return 1;
@@ -360,11 +384,18 @@ int main(int argc, char **argv)
                       "\"fx_rms_aligned_pct_mu_fz\": %.2f, \"fy_rms_pct_mu_fz\": %.2f, "
                       "\"yaw_rate_dev_max_rps\": %.4f, \"yaw_rate_dev_moving_max_rps\": %.4f, "
                       "\"distance_m\": %.3f, \"final_speed_mps\": %.3f, "
-                      "\"checks_ok\": %s}",
+                      "\"checks_ok\": %s",
                 i == first ? "" : ",", sc.name, r.stop_distance_m, r.stop_time_s, locked.stop_distance_m,
                 r.mu_g_bound_m, r.mean_slip, r.peak_slip, r.max_lock_time_s, r.fx_rms_pct_mufz,
                 r.fx_rms_aligned_pct_mufz, r.fy_rms_pct_mufz, r.yaw_rate_dev_max_rps, r.yaw_rate_dev_moving_max_rps, r.distance_m,
                 r.final_speed_mps, ok ? "true" : "false");
+        /* per wheel FL, FR, RL, RR: in % of the wheel's own mean mu Fz */
+        json_wheels(json, "fx_rms_pct_mu_fz_wheels", r.fx_rms_pct_wheel);
+        json_wheels(json, "fx_max_pct_mu_fz_wheels", r.fx_max_pct_wheel);
+        json_wheels(json, "fy_rms_pct_mu_fz_wheels", r.fy_rms_pct_wheel);
+        json_wheels(json, "fy_max_pct_mu_fz_wheels", r.fy_max_pct_wheel);
+        json_wheels(json, "mu_fz_mean_n_wheels", r.mufz_mean_n);
+        fputc('}', json);
         if (o.plots) {
             plot(&o, &sc);
         }
@@ -378,7 +409,7 @@ int main(int argc, char **argv)
             printf("%-8s %8s %8s %8s %8s\n", "model", "Fx_rms%", "Fx_al%", "Fy_rms%", "Fy_al%");
             for (int m = 0; m < 3; m++) {
                 hs_ecu_close(&ecu);
-                if (hs_ecu_init(&ecu, blob, blob_size, m, &veh, err, sizeof err) != 0) {
+                if (hs_ecu_init(&ecu, blob, blob_size, m, o.combine, &veh, err, sizeof err) != 0) {
                     fprintf(stderr, "tirefm_sim: %s\n", err);
                     return 1;
                 }

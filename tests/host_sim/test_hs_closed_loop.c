@@ -52,6 +52,7 @@ static hs_scenario_t straight(double kph, double mu)
 }
 
 static int g_vehicle_mu_only; /* 1: do not send TFM_RoadMuWheels */
+static int g_combine = -1;     /* tfm_est_combine_t of the ECU, -1: its default */
 
 static void run(const hs_scenario_t *sc, int model, int with_ecu, int locked, hs_sim_result_t *r)
 {
@@ -59,7 +60,7 @@ static void run(const hs_scenario_t *sc, int model, int with_ecu, int locked, hs
     hs_vehicle_params_default(&veh);
     char err[256];
     hs_ecu_close(&ecu);
-    assert_int_equal(hs_ecu_init(&ecu, tfm_default_calibration, tfm_default_calibration_size, model, &veh, err, sizeof err), 0);
+    assert_int_equal(hs_ecu_init(&ecu, tfm_default_calibration, tfm_default_calibration_size, model, g_combine, &veh, err, sizeof err), 0);
     hs_sim_options_t o;
     hs_sim_options_default(&o);
     o.tire = hs_truth_tire;
@@ -159,6 +160,45 @@ static void split_mu_per_wheel_friction_shortens_the_stop(void **state)
     assert_true(vehicle.max_lock_time_s <= 0.150);
 }
 
+/* Split-mu estimator error, per wheel in % of the wheel's own mu Fz. The
+ * low-mu wheels brake beyond their peak slip while the lane-holding driver
+ * and the side slip give them a small slip angle: the brush truth's force
+ * then points along the sliding velocity (mostly Fx), which the model's own
+ * combined-slip form (TFM_EST_COMBINE_NATIVE) follows; the default friction
+ * ellipse scales the pure-slip Fx(kappa) and Fy(alpha) radially and keeps
+ * their direction, so it over-states |Fy| on the low side (and under-states
+ * |Fx| with it). The error is the estimator's: it is the same with the exact
+ * truth slips, loads and friction as inputs (README, split-mu figures). */
+static void split_mu_estimate_error_is_the_combined_slip_form(void **state)
+{
+    (void)state;
+    hs_scenario_t sc = straight(80.0, 1.0);
+    sc.mu_right = 0.2;
+    sc.duration_s = 12.0;
+    hs_sim_result_t ellipse, native;
+    g_combine = TFM_EST_COMBINE_ELLIPSE;
+    run(&sc, TFM_EST_MODEL_DUGOFF, 1, 0, &ellipse);
+    g_combine = TFM_EST_COMBINE_NATIVE;
+    run(&sc, TFM_EST_MODEL_DUGOFF, 1, 0, &native);
+    g_combine = -1;
+    for (int w = 0; w < 4; w++) {
+        print_message("split-mu 80 km/h wheel %d: mu Fz %.0f N; ellipse Fx %.2f %% Fy %.2f %%; native Fx %.2f %% Fy %.2f %%\n",
+                      w, native.mufz_mean_n[w], ellipse.fx_rms_pct_wheel[w], ellipse.fy_rms_pct_wheel[w],
+                      native.fx_rms_pct_wheel[w], native.fy_rms_pct_wheel[w]);
+        /* normalized by the wheel's own friction: the right (0.2) side's mu Fz is about a fifth of the left's */
+        assert_true(native.mufz_mean_n[w] > 0.0);
+        assert_true(fabs(100.0 * native.fx_rms_n[w] / native.mufz_mean_n[w] - native.fx_rms_pct_wheel[w]) < 1e-9);
+    }
+    assert_true(native.mufz_mean_n[HS_FR] < 0.3 * native.mufz_mean_n[HS_FL]);
+    assert_true(native.mufz_mean_n[HS_RR] < 0.3 * native.mufz_mean_n[HS_RL]);
+    /* the stop does not depend on the force estimate (the ABS reads peak slips and limits) */
+    assert_true(fabs(native.stop_distance_m - ellipse.stop_distance_m) < 1e-9);
+    /* low side: the native combined slip tracks the truth (2.3 % / 5.0 % front,
+     * 2.3 % / 2.4 % rear; with the ellipse 13.0 % / 23.4 % and 12.6 % / 19.2 %) */
+    assert_true(native.fx_rms_pct_wheel[HS_FR] < 4.0 && native.fy_rms_pct_wheel[HS_FR] < 7.0);
+    assert_true(native.fx_rms_pct_wheel[HS_RR] < 4.0 && native.fy_rms_pct_wheel[HS_RR] < 7.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -166,6 +206,7 @@ int main(void)
         cmocka_unit_test(estimates_track_the_truth_tire),
         cmocka_unit_test(without_the_module_the_abs_falls_back_and_still_stops),
         cmocka_unit_test(split_mu_per_wheel_friction_shortens_the_stop),
+        cmocka_unit_test(split_mu_estimate_error_is_the_combined_slip_form),
     };
     return cmocka_run_group_tests_name("hs_closed_loop", tests, setup, teardown);
 }
