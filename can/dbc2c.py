@@ -29,7 +29,7 @@ def snake(name):
 def parse(path):
     text = Path(path).read_text()
     msgs, cur = [], None
-    cycle, dataid, comments, choices, msg_comments = {}, {}, {}, {}, {}
+    cycle, dataid, optional, comments, choices, msg_comments = {}, {}, {}, {}, {}, {}
     for line in text.splitlines():
         m = re.match(r'^BO_ (\d+) (\w+) *: *(\d+) (\w+)', line)
         if m:
@@ -53,6 +53,9 @@ def parse(path):
         m = re.match(r'^BA_ "TfmE2EDataId" BO_ (\d+) (\d+);', line)
         if m:
             dataid[int(m.group(1))] = int(m.group(2))
+        m = re.match(r'^BA_ "TfmOptional" BO_ (\d+) (\d+);', line)
+        if m:
+            optional[int(m.group(1))] = int(m.group(2))
         m = re.match(r'^CM_ SG_ (\d+) (\w+) "(.*)";$', line)
         if m:
             comments[(int(m.group(1)), m.group(2))] = m.group(3)
@@ -66,6 +69,9 @@ def parse(path):
     for msg in msgs:
         msg['cycle'] = cycle[msg['id']]
         msg['data_id'] = dataid[msg['id']]
+        # TfmOptional (BA_DEF_DEF_ 0): 1 = an input the receiver may never see
+        msg['optional'] = optional.get(msg['id'], 0)
+        assert msg['optional'] in (0, 1), (msg['name'], 'TfmOptional must be 0 or 1')
         msg['comment'] = msg_comments.get(msg['id'], '')
         for s in msg['signals']:
             s['comment'] = comments[(msg['id'], s['name'])]
@@ -246,7 +252,9 @@ def gen(msgs, dbc_name):
  *
  * For every message: a struct of raw signal values (smallest stdint type,
  * each commented with raw range, DBC scale, offset, physical range and unit),
- * TFM_CAN_<MSG>_FRAME_ID / _LENGTH / _CYCLE_TIME_MS / _DATA_ID, and
+ * TFM_CAN_<MSG>_FRAME_ID / _LENGTH / _CYCLE_TIME_MS / _DATA_ID / _OPTIONAL
+ * (DBC attribute TfmOptional: 1 = an input the sender may never transmit,
+ * see can/tfm_can_rx.h), and
  *   int  tfm_can_<msg>_pack(uint8_t *dst, const tfm_can_<msg>_t *src, size_t size)
  *        -> bytes written (8) or TFM_CAN_ERR_ARG / TFM_CAN_ERR_SIZE (size < 8);
  *        each raw value is truncated to its bit width; dst[0..7] fully written.
@@ -299,8 +307,9 @@ extern const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT];
             msg['name'], msg['id'], msg['sender'], msg['signals'][0]['receivers'], msg['cycle']))
         h.append('/* %s */\n' % msg['comment'])
         h.append('#define %s_FRAME_ID 0x%03Xu\n#define %s_LENGTH %du\n#define %s_CYCLE_TIME_MS %du\n'
-                 '#define %s_DATA_ID 0x%04Xu\n#define %s_INDEX %du\n' % (
-                     U, msg['id'], U, msg['length'], U, msg['cycle'], U, msg['data_id'], U, mi))
+                 '#define %s_DATA_ID 0x%04Xu\n#define %s_OPTIONAL %du\n#define %s_INDEX %du\n' % (
+                     U, msg['id'], U, msg['length'], U, msg['cycle'], U, msg['data_id'], U, msg['optional'],
+                     U, mi))
         for s in msg['signals']:
             for v, l in s['choices']:
                 h.append('#define %s_%s_%s_CHOICE %du\n' % (U, s['field'].upper(), snake(l).upper(), v))

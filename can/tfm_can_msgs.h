@@ -4,7 +4,9 @@
  *
  * For every message: a struct of raw signal values (smallest stdint type,
  * each commented with raw range, DBC scale, offset, physical range and unit),
- * TFM_CAN_<MSG>_FRAME_ID / _LENGTH / _CYCLE_TIME_MS / _DATA_ID, and
+ * TFM_CAN_<MSG>_FRAME_ID / _LENGTH / _CYCLE_TIME_MS / _DATA_ID / _OPTIONAL
+ * (DBC attribute TfmOptional: 1 = an input the sender may never transmit,
+ * see can/tfm_can_rx.h), and
  *   int  tfm_can_<msg>_pack(uint8_t *dst, const tfm_can_<msg>_t *src, size_t size)
  *        -> bytes written (8) or TFM_CAN_ERR_ARG / TFM_CAN_ERR_SIZE (size < 8);
  *        each raw value is truncated to its bit width; dst[0..7] fully written.
@@ -50,6 +52,7 @@ extern const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT];
 #define TFM_CAN_WHEEL_SPEED_FRONT_LENGTH 8u
 #define TFM_CAN_WHEEL_SPEED_FRONT_CYCLE_TIME_MS 10u
 #define TFM_CAN_WHEEL_SPEED_FRONT_DATA_ID 0x10A0u
+#define TFM_CAN_WHEEL_SPEED_FRONT_OPTIONAL 0u
 #define TFM_CAN_WHEEL_SPEED_FRONT_INDEX 0u
 #define TFM_CAN_WHEEL_SPEED_FRONT_QUAL_FL_INVALID_CHOICE 0u
 #define TFM_CAN_WHEEL_SPEED_FRONT_QUAL_FL_INIT_CHOICE 1u
@@ -110,6 +113,7 @@ int tfm_can_wheel_speed_front_omega_fr_is_in_range(int16_t raw);
 #define TFM_CAN_WHEEL_SPEED_REAR_LENGTH 8u
 #define TFM_CAN_WHEEL_SPEED_REAR_CYCLE_TIME_MS 10u
 #define TFM_CAN_WHEEL_SPEED_REAR_DATA_ID 0x10A1u
+#define TFM_CAN_WHEEL_SPEED_REAR_OPTIONAL 0u
 #define TFM_CAN_WHEEL_SPEED_REAR_INDEX 1u
 #define TFM_CAN_WHEEL_SPEED_REAR_QUAL_RL_INVALID_CHOICE 0u
 #define TFM_CAN_WHEEL_SPEED_REAR_QUAL_RL_INIT_CHOICE 1u
@@ -170,6 +174,7 @@ int tfm_can_wheel_speed_rear_omega_rr_is_in_range(int16_t raw);
 #define TFM_CAN_VEHICLE_MOTION_LENGTH 8u
 #define TFM_CAN_VEHICLE_MOTION_CYCLE_TIME_MS 10u
 #define TFM_CAN_VEHICLE_MOTION_DATA_ID 0x10B0u
+#define TFM_CAN_VEHICLE_MOTION_OPTIONAL 0u
 #define TFM_CAN_VEHICLE_MOTION_INDEX 2u
 #define TFM_CAN_VEHICLE_MOTION_QUAL_MOTION_INVALID_CHOICE 0u
 #define TFM_CAN_VEHICLE_MOTION_QUAL_MOTION_INIT_CHOICE 1u
@@ -236,6 +241,7 @@ int tfm_can_vehicle_motion_steer_angle_is_in_range(int16_t raw);
 #define TFM_CAN_ACCEL_LENGTH 8u
 #define TFM_CAN_ACCEL_CYCLE_TIME_MS 10u
 #define TFM_CAN_ACCEL_DATA_ID 0x10B1u
+#define TFM_CAN_ACCEL_OPTIONAL 0u
 #define TFM_CAN_ACCEL_INDEX 3u
 #define TFM_CAN_ACCEL_QUAL_AX_INVALID_CHOICE 0u
 #define TFM_CAN_ACCEL_QUAL_AX_INIT_CHOICE 1u
@@ -312,6 +318,7 @@ int tfm_can_accel_qual_vy_is_in_range(uint8_t raw);
 #define TFM_CAN_WHEEL_LOADS_LENGTH 8u
 #define TFM_CAN_WHEEL_LOADS_CYCLE_TIME_MS 10u
 #define TFM_CAN_WHEEL_LOADS_DATA_ID 0x10C0u
+#define TFM_CAN_WHEEL_LOADS_OPTIONAL 0u
 #define TFM_CAN_WHEEL_LOADS_INDEX 4u
 #define TFM_CAN_WHEEL_LOADS_QUAL_LOAD_INVALID_CHOICE 0u
 #define TFM_CAN_WHEEL_LOADS_QUAL_LOAD_INIT_CHOICE 1u
@@ -384,6 +391,7 @@ int tfm_can_wheel_loads_fz_rr_is_in_range(uint16_t raw);
 #define TFM_CAN_ROAD_TIRE_LENGTH 8u
 #define TFM_CAN_ROAD_TIRE_CYCLE_TIME_MS 10u
 #define TFM_CAN_ROAD_TIRE_DATA_ID 0x10C1u
+#define TFM_CAN_ROAD_TIRE_OPTIONAL 0u
 #define TFM_CAN_ROAD_TIRE_INDEX 5u
 #define TFM_CAN_ROAD_TIRE_QUAL_MU_INVALID_CHOICE 0u
 #define TFM_CAN_ROAD_TIRE_QUAL_MU_INIT_CHOICE 1u
@@ -457,11 +465,12 @@ int32_t tfm_can_road_tire_pressure_rr_decode(uint16_t raw);
 int tfm_can_road_tire_pressure_rr_is_in_range(uint16_t raw);
 
 /* ---- TFM_RoadMuWheels (0x0C2), ESC -> TFM, every 10 ms ---- */
-/* Road friction potential under each wheel (per-wheel friction estimator, e.g. from the ABS/ESC slip-force observer), for split-mu. Optional: when this message is present and valid, wheel i uses Mu<i> (if QualMu<i> is Valid or Degraded); for a wheel whose QualMu<i> is Invalid or Init, and for all four wheels while this message is absent, timed out, tripped by the receive supervision (CRC, counter, length, range) or never received, the module falls back to the vehicle-wide TFM_RoadTire.MuRoad (with its QualMu). TFM_Health.TimeoutRoadMuWheels is 1 while this message is invalid, TFM_Health.MuFallback is 1 while some wheel uses MuRoad, and a wheel that uses the fallback after this message has been received once reports Status Degraded in TFM_Forces* and TFM_Limits*. A vehicle that never sends it behaves exactly as with MuRoad alone (Status not degraded by it, State not held in Init by it). */
+/* Road friction potential under each wheel (per-wheel friction estimator, e.g. from the ABS/ESC slip-force observer), for split-mu. Optional: when this message is present and valid, wheel i uses Mu<i> (if QualMu<i> is Valid or Degraded); for a wheel whose QualMu<i> is Invalid or Init, and for all four wheels while this message is absent, timed out, tripped by the receive supervision (CRC, counter, length, range) or never received, the module falls back to the vehicle-wide TFM_RoadTire.MuRoad (with its QualMu). Attribute TfmOptional 1: the receive supervision does not time out or count this message until it has been received once (then as any input). TFM_Health.TimeoutRoadMuWheels is 1 while this message is invalid after it has been received once, TFM_Health.MuFallback is 1 while some wheel uses MuRoad, and a wheel that uses the fallback after this message has been received once reports Status Degraded in TFM_Forces* and TFM_Limits*. A vehicle that never sends it behaves exactly as with MuRoad alone (Status not degraded by it, State not held in Init by it). */
 #define TFM_CAN_ROAD_MU_WHEELS_FRAME_ID 0x0C2u
 #define TFM_CAN_ROAD_MU_WHEELS_LENGTH 8u
 #define TFM_CAN_ROAD_MU_WHEELS_CYCLE_TIME_MS 10u
 #define TFM_CAN_ROAD_MU_WHEELS_DATA_ID 0x10C2u
+#define TFM_CAN_ROAD_MU_WHEELS_OPTIONAL 1u
 #define TFM_CAN_ROAD_MU_WHEELS_INDEX 6u
 #define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FL_INVALID_CHOICE 0u
 #define TFM_CAN_ROAD_MU_WHEELS_QUAL_MU_FL_INIT_CHOICE 1u
@@ -554,6 +563,7 @@ int tfm_can_road_mu_wheels_qual_mu_rr_is_in_range(uint8_t raw);
 #define TFM_CAN_FORCES_FL_LENGTH 8u
 #define TFM_CAN_FORCES_FL_CYCLE_TIME_MS 10u
 #define TFM_CAN_FORCES_FL_DATA_ID 0x1200u
+#define TFM_CAN_FORCES_FL_OPTIONAL 0u
 #define TFM_CAN_FORCES_FL_INDEX 7u
 #define TFM_CAN_FORCES_FL_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_FORCES_FL_STATUS_INIT_CHOICE 1u
@@ -618,6 +628,7 @@ int tfm_can_forces_fl_utilization_is_in_range(uint8_t raw);
 #define TFM_CAN_FORCES_FR_LENGTH 8u
 #define TFM_CAN_FORCES_FR_CYCLE_TIME_MS 10u
 #define TFM_CAN_FORCES_FR_DATA_ID 0x1201u
+#define TFM_CAN_FORCES_FR_OPTIONAL 0u
 #define TFM_CAN_FORCES_FR_INDEX 8u
 #define TFM_CAN_FORCES_FR_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_FORCES_FR_STATUS_INIT_CHOICE 1u
@@ -682,6 +693,7 @@ int tfm_can_forces_fr_utilization_is_in_range(uint8_t raw);
 #define TFM_CAN_FORCES_RL_LENGTH 8u
 #define TFM_CAN_FORCES_RL_CYCLE_TIME_MS 10u
 #define TFM_CAN_FORCES_RL_DATA_ID 0x1202u
+#define TFM_CAN_FORCES_RL_OPTIONAL 0u
 #define TFM_CAN_FORCES_RL_INDEX 9u
 #define TFM_CAN_FORCES_RL_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_FORCES_RL_STATUS_INIT_CHOICE 1u
@@ -746,6 +758,7 @@ int tfm_can_forces_rl_utilization_is_in_range(uint8_t raw);
 #define TFM_CAN_FORCES_RR_LENGTH 8u
 #define TFM_CAN_FORCES_RR_CYCLE_TIME_MS 10u
 #define TFM_CAN_FORCES_RR_DATA_ID 0x1203u
+#define TFM_CAN_FORCES_RR_OPTIONAL 0u
 #define TFM_CAN_FORCES_RR_INDEX 10u
 #define TFM_CAN_FORCES_RR_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_FORCES_RR_STATUS_INIT_CHOICE 1u
@@ -810,6 +823,7 @@ int tfm_can_forces_rr_utilization_is_in_range(uint8_t raw);
 #define TFM_CAN_LIMITS_FL_LENGTH 8u
 #define TFM_CAN_LIMITS_FL_CYCLE_TIME_MS 10u
 #define TFM_CAN_LIMITS_FL_DATA_ID 0x1210u
+#define TFM_CAN_LIMITS_FL_OPTIONAL 0u
 #define TFM_CAN_LIMITS_FL_INDEX 11u
 #define TFM_CAN_LIMITS_FL_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_LIMITS_FL_STATUS_INIT_CHOICE 1u
@@ -880,6 +894,7 @@ int tfm_can_limits_fl_alpha_peak_is_in_range(uint8_t raw);
 #define TFM_CAN_LIMITS_FR_LENGTH 8u
 #define TFM_CAN_LIMITS_FR_CYCLE_TIME_MS 10u
 #define TFM_CAN_LIMITS_FR_DATA_ID 0x1211u
+#define TFM_CAN_LIMITS_FR_OPTIONAL 0u
 #define TFM_CAN_LIMITS_FR_INDEX 12u
 #define TFM_CAN_LIMITS_FR_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_LIMITS_FR_STATUS_INIT_CHOICE 1u
@@ -950,6 +965,7 @@ int tfm_can_limits_fr_alpha_peak_is_in_range(uint8_t raw);
 #define TFM_CAN_LIMITS_RL_LENGTH 8u
 #define TFM_CAN_LIMITS_RL_CYCLE_TIME_MS 10u
 #define TFM_CAN_LIMITS_RL_DATA_ID 0x1212u
+#define TFM_CAN_LIMITS_RL_OPTIONAL 0u
 #define TFM_CAN_LIMITS_RL_INDEX 13u
 #define TFM_CAN_LIMITS_RL_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_LIMITS_RL_STATUS_INIT_CHOICE 1u
@@ -1020,6 +1036,7 @@ int tfm_can_limits_rl_alpha_peak_is_in_range(uint8_t raw);
 #define TFM_CAN_LIMITS_RR_LENGTH 8u
 #define TFM_CAN_LIMITS_RR_CYCLE_TIME_MS 10u
 #define TFM_CAN_LIMITS_RR_DATA_ID 0x1213u
+#define TFM_CAN_LIMITS_RR_OPTIONAL 0u
 #define TFM_CAN_LIMITS_RR_INDEX 14u
 #define TFM_CAN_LIMITS_RR_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_LIMITS_RR_STATUS_INIT_CHOICE 1u
@@ -1090,6 +1107,7 @@ int tfm_can_limits_rr_alpha_peak_is_in_range(uint8_t raw);
 #define TFM_CAN_DRIVE_LIMITS_LENGTH 8u
 #define TFM_CAN_DRIVE_LIMITS_CYCLE_TIME_MS 10u
 #define TFM_CAN_DRIVE_LIMITS_DATA_ID 0x1220u
+#define TFM_CAN_DRIVE_LIMITS_OPTIONAL 0u
 #define TFM_CAN_DRIVE_LIMITS_INDEX 15u
 #define TFM_CAN_DRIVE_LIMITS_STATUS_NOT_AVAILABLE_CHOICE 0u
 #define TFM_CAN_DRIVE_LIMITS_STATUS_INIT_CHOICE 1u
@@ -1154,6 +1172,7 @@ int tfm_can_drive_limits_fx_max_drive_rr_is_in_range(uint16_t raw);
 #define TFM_CAN_HEALTH_LENGTH 8u
 #define TFM_CAN_HEALTH_CYCLE_TIME_MS 100u
 #define TFM_CAN_HEALTH_DATA_ID 0x1300u
+#define TFM_CAN_HEALTH_OPTIONAL 0u
 #define TFM_CAN_HEALTH_INDEX 16u
 #define TFM_CAN_HEALTH_STATE_INIT_CHOICE 0u
 #define TFM_CAN_HEALTH_STATE_RUN_CHOICE 1u
@@ -1275,6 +1294,7 @@ int tfm_can_health_mu_fallback_is_in_range(uint8_t raw);
 #define TFM_CAN_HEALTH_CALIB_LENGTH 8u
 #define TFM_CAN_HEALTH_CALIB_CYCLE_TIME_MS 100u
 #define TFM_CAN_HEALTH_CALIB_DATA_ID 0x1301u
+#define TFM_CAN_HEALTH_CALIB_OPTIONAL 0u
 #define TFM_CAN_HEALTH_CALIB_INDEX 17u
 #define TFM_CAN_HEALTH_CALIB_TABLE_STATUS_NOT_LOADED_CHOICE 0u
 #define TFM_CAN_HEALTH_CALIB_TABLE_STATUS_VALID_CHOICE 1u
@@ -1325,6 +1345,7 @@ int tfm_can_health_calib_table_crc_is_in_range(uint32_t raw);
 #define TFM_CAN_HEALTH_FAULTS_LENGTH 8u
 #define TFM_CAN_HEALTH_FAULTS_CYCLE_TIME_MS 100u
 #define TFM_CAN_HEALTH_FAULTS_DATA_ID 0x1302u
+#define TFM_CAN_HEALTH_FAULTS_OPTIONAL 0u
 #define TFM_CAN_HEALTH_FAULTS_INDEX 18u
 typedef struct {
     /** E2E CRC-8 (SAE J1850: poly 0x1D, init 0xFF, xorout 0xFF, check 0x4B over '123456789') over the data id low byte, the data id high byte (attribute TfmE2EDataId) and payload bytes 1..7 (every byte except this one). Raw 0..255, scale 1, offset 0, physical 0..255 (no unit); bits 0|8 Intel unsigned. */

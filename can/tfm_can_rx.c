@@ -14,30 +14,32 @@
 /* The supervision table, written out entry by entry (no token-pasting macro:
  * MISRA C:2012 Rule 20.10). Every entry: length 8, 4-bit counter, max delta 2,
  * CRC on, the message's E2E data id and cycle time from the generated codec,
- * timeout 3 periods, trip at score 3, score max 6, range check against the
- * message's DBC descriptor. tests/can/test_tfm_can_rx.c checks every field of
- * every entry against the descriptors, so a hand edit cannot drift. */
+ * timeout 3 periods, trip at score 3, score max 6, optional from the DBC
+ * attribute TfmOptional, range check against the message's DBC descriptor.
+ * tests/can/test_tfm_can_rx.c checks every field of every entry against the
+ * descriptors (and tests/can/test_tfm_can_dbc.c optional against the DBC), so
+ * a hand edit cannot drift. */
 const tfm_can_rx_entry_t tfm_can_rx_inputs[TFM_CAN_RX_INPUT_COUNT] = {
     { TFM_CAN_WHEEL_SPEED_FRONT_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_WHEEL_SPEED_FRONT_DATA_ID,
-      TFM_CAN_WHEEL_SPEED_FRONT_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      TFM_CAN_WHEEL_SPEED_FRONT_CYCLE_TIME_MS, 3u, 3u, 6u, TFM_CAN_WHEEL_SPEED_FRONT_OPTIONAL,
       &tfm_can_messages[TFM_CAN_WHEEL_SPEED_FRONT_INDEX] },
     { TFM_CAN_WHEEL_SPEED_REAR_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_WHEEL_SPEED_REAR_DATA_ID,
-      TFM_CAN_WHEEL_SPEED_REAR_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      TFM_CAN_WHEEL_SPEED_REAR_CYCLE_TIME_MS, 3u, 3u, 6u, TFM_CAN_WHEEL_SPEED_REAR_OPTIONAL,
       &tfm_can_messages[TFM_CAN_WHEEL_SPEED_REAR_INDEX] },
     { TFM_CAN_VEHICLE_MOTION_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_VEHICLE_MOTION_DATA_ID,
-      TFM_CAN_VEHICLE_MOTION_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      TFM_CAN_VEHICLE_MOTION_CYCLE_TIME_MS, 3u, 3u, 6u, TFM_CAN_VEHICLE_MOTION_OPTIONAL,
       &tfm_can_messages[TFM_CAN_VEHICLE_MOTION_INDEX] },
     { TFM_CAN_ACCEL_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_ACCEL_DATA_ID,
-      TFM_CAN_ACCEL_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      TFM_CAN_ACCEL_CYCLE_TIME_MS, 3u, 3u, 6u, TFM_CAN_ACCEL_OPTIONAL,
       &tfm_can_messages[TFM_CAN_ACCEL_INDEX] },
     { TFM_CAN_WHEEL_LOADS_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_WHEEL_LOADS_DATA_ID,
-      TFM_CAN_WHEEL_LOADS_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      TFM_CAN_WHEEL_LOADS_CYCLE_TIME_MS, 3u, 3u, 6u, TFM_CAN_WHEEL_LOADS_OPTIONAL,
       &tfm_can_messages[TFM_CAN_WHEEL_LOADS_INDEX] },
     { TFM_CAN_ROAD_TIRE_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_ROAD_TIRE_DATA_ID,
-      TFM_CAN_ROAD_TIRE_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      TFM_CAN_ROAD_TIRE_CYCLE_TIME_MS, 3u, 3u, 6u, TFM_CAN_ROAD_TIRE_OPTIONAL,
       &tfm_can_messages[TFM_CAN_ROAD_TIRE_INDEX] },
     { TFM_CAN_ROAD_MU_WHEELS_FRAME_ID, 8u, 4u, 2u, 1u, TFM_CAN_ROAD_MU_WHEELS_DATA_ID,
-      TFM_CAN_ROAD_MU_WHEELS_CYCLE_TIME_MS, 3u, 3u, 6u, 0u,
+      TFM_CAN_ROAD_MU_WHEELS_CYCLE_TIME_MS, 3u, 3u, 6u, TFM_CAN_ROAD_MU_WHEELS_OPTIONAL,
       &tfm_can_messages[TFM_CAN_ROAD_MU_WHEELS_INDEX] },
 };
 
@@ -65,6 +67,7 @@ static int entry_ok(const tfm_can_rx_entry_t *e)
     ok &= ((e->period_ms >= 1u) && (e->period_ms <= 60000u)) ? 1 : 0;
     ok &= (e->timeout_periods >= 1u) ? 1 : 0;
     ok &= ((e->score_max >= 1u) && (e->score_trip >= 1u) && (e->score_trip <= e->score_max)) ? 1 : 0;
+    ok &= (e->optional <= 1u) ? 1 : 0;
     if (e->desc != NULL) {
         ok &= ((e->desc->frame_id == e->frame_id) && (e->desc->length == e->length)) ? 1 : 0;
     }
@@ -106,6 +109,13 @@ int32_t tfm_can_rx_index(const tfm_can_rx_t *rx, uint32_t frame_id)
         idx = (rx->table[i].frame_id == frame_id) ? (int32_t)i : idx;
     }
     return idx;
+}
+
+/* 1: an optional input that has not committed its first frame yet (not
+ * supervised for timeout, not a fault), else 0. */
+static uint32_t slot_absent(const tfm_can_rx_entry_t *e, const tfm_can_rx_slot_t *s)
+{
+    return (uint32_t)e->optional & ((uint32_t)s->has_data ^ 1u);
 }
 
 /* A refused frame: count it and raise the hysteresis score. */
@@ -205,7 +215,7 @@ void tfm_can_rx_tick(tfm_can_rx_t *rx, uint32_t now_us)
         tfm_can_rx_slot_t *s = &rx->slots[i];
         const uint32_t timeout_us = (uint32_t)e->period_ms * 1000u * (uint32_t)e->timeout_periods;
         const uint32_t age = now_us - s->last_good_us; /* modulo 2^32 */
-        if ((s->timed_out == 0u) && (age > timeout_us)) {
+        if ((s->timed_out == 0u) && (slot_absent(e, s) == 0u) && (age > timeout_us)) {
             s->timed_out = 1u;
             s->synced = 0u;   /* the next frame only re-synchronises */
             s->fresh = 0u;
@@ -252,6 +262,33 @@ uint32_t tfm_can_rx_invalid_mask(const tfm_can_rx_t *rx)
         if (rx->slots[i].status == (uint8_t)TFM_CAN_RX_INVALID) {
             mask |= (1u << i);
         }
+    }
+    return mask;
+}
+
+uint32_t tfm_can_rx_fault_mask(const tfm_can_rx_t *rx)
+{
+    uint32_t mask = 0u;
+    if (rx == NULL) {
+        return 0xFFFFFFFFu;
+    }
+    for (uint32_t i = 0u; i < rx->count; i++) {
+        if ((rx->slots[i].status == (uint8_t)TFM_CAN_RX_INVALID) &&
+            (slot_absent(&rx->table[i], &rx->slots[i]) == 0u)) {
+            mask |= (1u << i);
+        }
+    }
+    return mask;
+}
+
+uint32_t tfm_can_rx_optional_mask(const tfm_can_rx_t *rx)
+{
+    uint32_t mask = 0u;
+    if (rx == NULL) {
+        return 0u;
+    }
+    for (uint32_t i = 0u; i < rx->count; i++) {
+        mask |= ((uint32_t)rx->table[i].optional & 1u) << i;
     }
     return mask;
 }

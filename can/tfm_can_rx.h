@@ -42,6 +42,15 @@
  * clock wrapping after 71 minutes cannot revive an old value) and drops the
  * counter reference (the next frame only re-synchronises).
  *
+ * Optional inputs (entry optional = 1, DBC attribute TfmOptional): until the
+ * slot has committed its first frame it is "absent": it never times out and
+ * its timeouts counter stays 0, however long it waits (it is still INVALID:
+ * there is no value to use, and its refused frames are counted and trip it
+ * as for any input). From its first committed frame on it is supervised
+ * exactly like a required input (timeout after timeout_periods x period,
+ * counted once per loss). A required input that never arrives times out
+ * timeout_periods x period after init and is counted once.
+ *
  * Counters of each fault kind per slot and in total (uint16_t, saturating) feed
  * the health frame TFM_HealthFaults.
  *
@@ -75,7 +84,7 @@ typedef struct {
     uint8_t  timeout_periods;   /**< timeout = timeout_periods x period, >= 1 */
     uint8_t  score_trip;        /**< score at which the slot trips, 1..score_max */
     uint8_t  score_max;         /**< saturation of the score, 1..255 */
-    uint8_t  reserved;
+    uint8_t  optional;          /**< 1: may never be sent (no timeout until first commit); 0 or 1 */
     const tfm_can_message_t *desc; /**< for the range check, or NULL */
 } tfm_can_rx_entry_t;
 
@@ -141,9 +150,10 @@ typedef struct {
  *  (index = DBC message index = bit of the TFM_Health Timeout* flags):
  *  length 8, 4-bit counter, max delta 2 (one lost frame tolerated), CRC on,
  *  timeout 3 periods, trip at score 3, score max 6, range check against the
- *  DBC descriptor. Entry 6 (TFM_RoadMuWheels, per-wheel road friction) is an
- *  optional input: the firmware falls back to TFM_RoadTire MuRoad while it is
- *  INVALID (firmware/tfm_app.h). */
+ *  DBC descriptor; optional = the DBC attribute TfmOptional. Entry 6
+ *  (TFM_RoadMuWheels, per-wheel road friction) is the one optional input: the
+ *  firmware falls back to TFM_RoadTire MuRoad while it is INVALID
+ *  (firmware/tfm_app.h). */
 #define TFM_CAN_RX_INPUT_COUNT 7u
 extern const tfm_can_rx_entry_t tfm_can_rx_inputs[TFM_CAN_RX_INPUT_COUNT];
 
@@ -165,8 +175,16 @@ tfm_can_rx_status_t tfm_can_rx_status(const tfm_can_rx_t *rx, uint32_t index);
  *  HOLD; returns the status (out untouched when INVALID). */
 tfm_can_rx_status_t tfm_can_rx_get(const tfm_can_rx_t *rx, uint32_t index, uint8_t out[8]);
 
-/** Bit i set when slot i is INVALID (TFM_Health Timeout* flags). */
+/** Bit i set when slot i is INVALID (its value must not be used). */
 uint32_t tfm_can_rx_invalid_mask(const tfm_can_rx_t *rx);
+
+/** Bit i set when slot i is INVALID and not absent: every INVALID slot except
+ *  an optional one that has never committed a frame (TFM_Health Timeout*
+ *  flags). 0xFFFFFFFF for rx NULL. */
+uint32_t tfm_can_rx_fault_mask(const tfm_can_rx_t *rx);
+
+/** Bit i set when entry i is optional (table[i].optional). 0 for rx NULL. */
+uint32_t tfm_can_rx_optional_mask(const tfm_can_rx_t *rx);
 
 /** Slot index of a frame id, or -1. */
 int32_t tfm_can_rx_index(const tfm_can_rx_t *rx, uint32_t frame_id);

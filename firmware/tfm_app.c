@@ -356,7 +356,9 @@ TFM_APP_NOINLINE static uint32_t emit_health(tfm_app_t *app, uint32_t which, tfm
     tfm_can_frame_t *f = &tx[0];
     begin_frame(f, m);
     if (which == 0u) {
-        const uint32_t invalid = tfm_can_rx_invalid_mask(&app->rx);
+        /* Timeout* = INVALID, except the optional TFM_RoadMuWheels before it
+         * has been received once (absent, not a fault) */
+        const uint32_t invalid = tfm_can_rx_fault_mask(&app->rx);
         put_raw(f->data, &m->signals[HEALTH_STATE], (int64_t)app->state);
         put_raw(f->data, &m->signals[HEALTH_CYCLES], (int64_t)(app->cycle & 0xFFFFu));
         put_raw(f->data, &m->signals[HEALTH_OVERRUNS], (int64_t)sat255(app->overruns));
@@ -384,22 +386,22 @@ TFM_APP_NOINLINE static uint32_t emit_health(tfm_app_t *app, uint32_t which, tfm
 
 TFM_APP_NOINLINE static void update_state(tfm_app_t *app)
 {
-    /* TFM_RoadMuWheels is optional: it neither holds the state in Init nor
-     * degrades it until it has been received once */
-    const uint32_t optional = 1u << TFM_CAN_ROAD_MU_WHEELS_INDEX;
+    /* the optional TFM_RoadMuWheels (DBC TfmOptional) neither holds the state
+     * in Init nor degrades it until it has been received once: the fault mask
+     * leaves it out while it is absent */
+    const uint32_t optional = tfm_can_rx_optional_mask(&app->rx);
     const uint32_t required = ((1u << TFM_CAN_RX_INPUT_COUNT) - 1u) & ~optional;
     uint32_t safe_wheels = 0u;
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         safe_wheels += (uint32_t)((app->out.wheel[w].status & (uint32_t)TFM_ST_INPUT_INVALID) != 0u);
     }
-    const uint32_t invalid = tfm_can_rx_invalid_mask(&app->rx);
+    const uint32_t faults = tfm_can_rx_fault_mask(&app->rx);
     uint8_t state = (uint8_t)TFM_APP_STATE_RUN;
-    const uint32_t counted = required | (app->seen_inputs & optional);
     if ((app->seen_inputs & required) != required) {
         state = (uint8_t)TFM_APP_STATE_INIT;
     } else if (safe_wheels == TFM_EST_WHEELS) {
         state = (uint8_t)TFM_APP_STATE_SAFE;
-    } else if (((invalid & counted) != 0u) || (safe_wheels != 0u) || (app->mu_degraded != 0u)) {
+    } else if ((faults != 0u) || (safe_wheels != 0u) || (app->mu_degraded != 0u)) {
         state = (uint8_t)TFM_APP_STATE_DEGRADED;
     } else {
         state = (uint8_t)TFM_APP_STATE_RUN;

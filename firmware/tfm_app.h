@@ -44,11 +44,13 @@
  * wheel's quality Invalid / Init) the vehicle-wide TFM_RoadTire MuRoad (with
  * QualMu) is the fallback; with neither the wheel has no valid friction input
  * and outputs its safe value. Flags: TFM_Health TimeoutRoadMuWheels (the
- * message INVALID, as every Timeout* flag), MuFallback (some wheel uses
- * MuRoad); Status of TFM_Forces* / TFM_Limits* is Degraded for a wheel that
- * uses MuRoad after TFM_RoadMuWheels has been received once (a lost per-wheel
+ * message INVALID after it has been received once: an optional input that
+ * was never sent is absent, neither timed out nor counted in
+ * TFM_HealthFaults Timeouts), MuFallback (some wheel uses MuRoad); Status
+ * of TFM_Forces* / TFM_Limits* is Degraded for a wheel that uses MuRoad after
+ * TFM_RoadMuWheels has been received once (a lost per-wheel
  * source). A vehicle that never sends TFM_RoadMuWheels runs as with MuRoad
- * alone: Status and State are not degraded by it, only the two flags show it.
+ * alone: Status and State are not degraded by it, only MuFallback shows it.
  * Steer angle is the road-wheel angle of both front wheels.
  * TFM_Limits* FxMaxBrake = fx_max_brake; TFM_DriveLimits FxMaxDrive* =
  * fx_max_drive of each wheel, Status = the worst of the four wheels.

@@ -16,6 +16,7 @@
 #include "dbc_reader.h"
 #include "tfm_can_codec.h"
 #include "tfm_can_msgs.h"
+#include "tfm_can_rx.h"
 
 static dbc_file_t g_dbc;
 
@@ -78,6 +79,40 @@ static void same_message_set(void **state)
         assert_int_equal(cm->signal_count, dm->signal_count);
         assert_int_equal(cm->is_input, strcmp(dm->sender, "TFM") != 0);
     }
+}
+
+/* TfmOptional (DBC attribute, default 0) -> TFM_CAN_<MSG>_OPTIONAL -> the
+ * receive supervision's optional flag; only TFM_RoadMuWheels is optional. */
+static void optional_attribute(void **state)
+{
+    (void)state;
+    static const unsigned generated[TFM_CAN_MESSAGE_COUNT] = {
+#define X(msg, MSG) TFM_CAN_##MSG##_OPTIONAL,
+        TFM_CAN_MESSAGE_LIST(X)
+#undef X
+    };
+    unsigned optional = 0;
+    for (size_t i = 0; i < g_dbc.message_count; i++) {
+        const dbc_message_t *dm = &g_dbc.messages[i];
+        assert_int_equal(generated[i], dm->optional);
+        assert_int_equal(dm->optional, strcmp(dm->name, "TFM_RoadMuWheels") == 0);
+        optional += (unsigned)dm->optional;
+        if (i < TFM_CAN_RX_INPUT_COUNT) {
+            assert_int_equal(tfm_can_rx_inputs[i].frame_id, dm->id);
+            assert_int_equal(tfm_can_rx_inputs[i].optional, dm->optional);
+        }
+    }
+    assert_int_equal(optional, 1);
+    /* absent attribute: 0; present: its value */
+    dbc_file_t f;
+    char err[256];
+    const char *text = "VERSION \"\"\nBO_ 1 A: 8 N\n SG_ S : 0|8@1+ (1,0) [0|255] \"\" N\n"
+                       "BO_ 2 B: 8 N\n SG_ S : 0|8@1+ (1,0) [0|255] \"\" N\n"
+                       "BA_ \"TfmOptional\" BO_ 2 1;\n";
+    assert_int_equal(dbc_read_text("opt", text, &f, err, sizeof err), 0);
+    assert_int_equal(dbc_find_message(&f, 1)->optional, 0);
+    assert_int_equal(dbc_find_message(&f, 2)->optional, 1);
+    dbc_free(&f);
 }
 
 static void same_signals(void **state)
@@ -251,6 +286,7 @@ int main(void)
         cmocka_unit_test(same_message_set),
         cmocka_unit_test(same_signals),
         cmocka_unit_test(every_item_documented),
+        cmocka_unit_test(optional_attribute),
         cmocka_unit_test(cycle_times_and_ids),
         cmocka_unit_test(layout_is_consistent),
         cmocka_unit_test(reader_reports_file_and_line),

@@ -96,10 +96,19 @@ static void input_table_matches_descriptors(void **state)
         assert_int_equal(e->timeout_periods, 3);
         assert_int_equal(e->score_trip, 3);
         assert_int_equal(e->score_max, 6);
-        assert_int_equal(e->reserved, 0);
+        /* only TFM_RoadMuWheels is optional (DBC TfmOptional) */
+        assert_int_equal(e->optional, (i == TFM_CAN_ROAD_MU_WHEELS_INDEX) ? 1 : 0);
     }
     assert_int_equal(tfm_can_rx_inputs[TFM_CAN_ROAD_MU_WHEELS_INDEX].frame_id, 0x0C2u);
     assert_int_equal(tfm_can_rx_inputs[TFM_CAN_ROAD_MU_WHEELS_INDEX].data_id, 0x10C2u);
+    assert_int_equal(TFM_CAN_ROAD_MU_WHEELS_OPTIONAL, 1);
+    assert_int_equal(TFM_CAN_ROAD_TIRE_OPTIONAL, 0);
+    tfm_can_rx_t rx;
+    assert_int_equal(tfm_can_rx_init(&rx, tfm_can_rx_inputs, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    assert_int_equal(tfm_can_rx_optional_mask(&rx), 1u << TFM_CAN_ROAD_MU_WHEELS_INDEX);
+    assert_int_equal(tfm_can_rx_optional_mask(NULL), 0u);
+    assert_int_equal(tfm_can_rx_fault_mask(NULL), 0xFFFFFFFFu);
+    assert_int_equal(tfm_can_rx_invalid_mask(NULL), 0xFFFFFFFFu);
 }
 
 /* TFM_RoadMuWheels through the supervision: accepted, each E2E fault refused,
@@ -495,18 +504,198 @@ static void timeout_survives_clock_wrap(void **state)
     assert_int_equal(tfm_can_rx_status(&rx, LOADS_IDX), TFM_CAN_RX_INVALID);
 }
 
+/* A required input never received times out once, 3 periods after init; the
+ * optional TFM_RoadMuWheels never received is INVALID (no value) but absent:
+ * no timeout, not a fault. */
 static void never_received_times_out_once(void **state)
 {
     (void)state;
+    const uint32_t mu = TFM_CAN_ROAD_MU_WHEELS_INDEX;
     tfm_can_rx_t rx;
     tfm_can_rx_init(&rx, tfm_can_rx_inputs, TFM_CAN_RX_INPUT_COUNT, T0);
     tfm_can_rx_tick(&rx, T0 + TIMEOUT_US);
     assert_int_equal(rx.total.timeouts, 0);
+    assert_int_equal(tfm_can_rx_invalid_mask(&rx), 0x7Fu); /* nothing received yet */
+    assert_int_equal(tfm_can_rx_fault_mask(&rx), 0x3Fu);   /* the six required */
+    tfm_can_rx_tick(&rx, T0 + TIMEOUT_US + 1u);
+    assert_int_equal(rx.total.timeouts, 6);
+    for (uint32_t i = 0; i < TFM_CAN_RX_INPUT_COUNT; i++) {
+        assert_int_equal(rx.slots[i].counters.timeouts, (i == mu) ? 0 : 1);
+        assert_int_equal(rx.slots[i].timed_out, (i == mu) ? 0 : 1);
+    }
+    tfm_can_rx_tick(&rx, T0 + 10 * TIMEOUT_US);
+    assert_int_equal(rx.total.timeouts, 6);
+    assert_int_equal(tfm_can_rx_invalid_mask(&rx), 0x7Fu);
+    assert_int_equal(tfm_can_rx_fault_mask(&rx), 0x3Fu);
+}
+
+/* The same table with TFM_RoadMuWheels made required: it times out like the
+ * others (the optional flag is the only difference). */
+static void optional_flag_is_what_spares_the_slot(void **state)
+{
+    (void)state;
+    tfm_can_rx_entry_t t[TFM_CAN_RX_INPUT_COUNT];
+    memcpy(t, tfm_can_rx_inputs, sizeof t);
+    t[TFM_CAN_ROAD_MU_WHEELS_INDEX].optional = 0u;
+    tfm_can_rx_t rx;
+    assert_int_equal(tfm_can_rx_init(&rx, t, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    assert_int_equal(tfm_can_rx_optional_mask(&rx), 0u);
     tfm_can_rx_tick(&rx, T0 + TIMEOUT_US + 1u);
     assert_int_equal(rx.total.timeouts, 7);
-    tfm_can_rx_tick(&rx, T0 + 10 * TIMEOUT_US);
-    assert_int_equal(rx.total.timeouts, 7);
+    assert_int_equal(tfm_can_rx_fault_mask(&rx), 0x7Fu);
+    /* and every input optional: nothing ever times out */
+    for (uint32_t i = 0; i < TFM_CAN_RX_INPUT_COUNT; i++) {
+        t[i].optional = 1u;
+    }
+    assert_int_equal(tfm_can_rx_init(&rx, t, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    assert_int_equal(tfm_can_rx_optional_mask(&rx), 0x7Fu);
+    tfm_can_rx_tick(&rx, T0 + TIMEOUT_US + 1u);
+    assert_int_equal(rx.total.timeouts, 0);
+    assert_int_equal(tfm_can_rx_fault_mask(&rx), 0u);
     assert_int_equal(tfm_can_rx_invalid_mask(&rx), 0x7Fu);
+    /* optional is 0 or 1 */
+    t[3].optional = 2u;
+    assert_int_equal(tfm_can_rx_init(&rx, t, TFM_CAN_RX_INPUT_COUNT, T0), TFM_CAN_RX_ERR_ENTRY);
+    t[3].optional = 0xFFu;
+    assert_int_equal(tfm_can_rx_init(&rx, t, TFM_CAN_RX_INPUT_COUNT, T0), TFM_CAN_RX_ERR_ENTRY);
+}
+
+/* Never received: no timeout ever - every 10 ms for 10 s, then at ages
+ * around 2^31 and across the 2^32 us wrap of the clock (71.6 min), nor after
+ * a single frame that only synchronised, nor after refused frames (which are
+ * counted as such, not as timeouts). */
+static void optional_never_received_never_times_out(void **state)
+{
+    (void)state;
+    const uint32_t mu = TFM_CAN_ROAD_MU_WHEELS_INDEX;
+    tfm_can_rx_t rx;
+    assert_int_equal(tfm_can_rx_init(&rx, tfm_can_rx_inputs, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    for (uint32_t n = 0; n <= 1000u; n++) {
+        tfm_can_rx_tick(&rx, T0 + n * PERIOD_US);
+        assert_int_equal(rx.slots[mu].counters.timeouts, 0);
+        assert_int_equal(tfm_can_rx_status(&rx, mu), TFM_CAN_RX_INVALID);
+        assert_int_equal((tfm_can_rx_fault_mask(&rx) >> mu) & 1u, 0u);
+        assert_int_equal((tfm_can_rx_invalid_mask(&rx) >> mu) & 1u, 1u);
+    }
+    static const uint32_t ages[] = { 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu, 0u, 1u, TIMEOUT_US + 1u };
+    for (size_t k = 0; k < sizeof ages / sizeof ages[0]; k++) {
+        tfm_can_rx_tick(&rx, T0 + ages[k]);
+        assert_int_equal(rx.slots[mu].counters.timeouts, 0);
+        assert_int_equal((tfm_can_rx_fault_mask(&rx) >> mu) & 1u, 0u);
+    }
+    uint8_t out[8] = { 0xAAu, 0xAAu, 0xAAu, 0xAAu, 0xAAu, 0xAAu, 0xAAu, 0xAAu };
+    assert_int_equal(tfm_can_rx_get(&rx, mu, out), TFM_CAN_RX_INVALID);
+    assert_int_equal(out[0], 0xAAu);
+    /* one frame: only synchronises (nothing committed) -> still absent */
+    const uint32_t t1 = T0 + 2000000u;
+    tfm_can_frame_t f = make_mu_wheels(3, 500);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, t1), TFM_CAN_RX_SYNC);
+    tfm_can_rx_tick(&rx, t1 + 100u * TIMEOUT_US);
+    assert_int_equal(rx.slots[mu].counters.timeouts, 0);
+    assert_int_equal((tfm_can_rx_fault_mask(&rx) >> mu) & 1u, 0u);
+    /* refused frames are counted (CRC), the slot trips, still no timeout */
+    for (uint32_t n = 0; n < 3u; n++) {
+        f = make_mu_wheels((uint8_t)(4u + n), 500);
+        f.data[0] ^= 0x01u;
+        assert_int_equal(tfm_can_rx_frame(&rx, &f, t1 + 200u * TIMEOUT_US), TFM_CAN_RX_REJECT_CRC);
+    }
+    tfm_can_rx_tick(&rx, t1 + 300u * TIMEOUT_US);
+    assert_int_equal(rx.slots[mu].counters.crc, 3);
+    assert_int_equal(rx.slots[mu].tripped, 1);
+    assert_int_equal(rx.slots[mu].counters.timeouts, 0);
+    assert_int_equal(rx.total.timeouts, 6); /* the six required inputs, once each */
+    assert_int_equal(rx.slots[mu].has_data, 0);
+}
+
+/* Received once, then stopped: exactly one timeout, 3 periods + 1 us after
+ * the last commit, however long it stays away (across the clock wrap too). */
+static void optional_received_once_then_stopped_times_out_once(void **state)
+{
+    (void)state;
+    const uint32_t mu = TFM_CAN_ROAD_MU_WHEELS_INDEX;
+    tfm_can_rx_t rx;
+    /* first frame long after init: the timeout runs from the commit, not init */
+    assert_int_equal(tfm_can_rx_init(&rx, tfm_can_rx_inputs, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    const uint32_t t1 = T0 + 5000000u;
+    tfm_can_frame_t f = make_mu_wheels(0, 500);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, t1 - PERIOD_US), TFM_CAN_RX_SYNC);
+    f = make_mu_wheels(1, 500);
+    assert_int_equal(tfm_can_rx_frame(&rx, &f, t1), TFM_CAN_RX_ACCEPTED);
+    tfm_can_rx_tick(&rx, t1);
+    assert_int_equal(tfm_can_rx_status(&rx, mu), TFM_CAN_RX_OK);
+    assert_int_equal((tfm_can_rx_fault_mask(&rx) >> mu) & 1u, 0u);
+    tfm_can_rx_tick(&rx, t1 + TIMEOUT_US);
+    assert_int_equal(tfm_can_rx_status(&rx, mu), TFM_CAN_RX_HOLD);
+    assert_int_equal(rx.slots[mu].counters.timeouts, 0);
+    tfm_can_rx_tick(&rx, t1 + TIMEOUT_US + 1u);
+    assert_int_equal(tfm_can_rx_status(&rx, mu), TFM_CAN_RX_INVALID);
+    assert_int_equal(rx.slots[mu].counters.timeouts, 1);
+    assert_int_equal((tfm_can_rx_fault_mask(&rx) >> mu) & 1u, 1u);
+    for (uint32_t n = 0; n < 1000u; n++) {
+        tfm_can_rx_tick(&rx, t1 + TIMEOUT_US + 1u + n * 7919u * PERIOD_US); /* wraps the clock */
+        assert_int_equal(tfm_can_rx_status(&rx, mu), TFM_CAN_RX_INVALID);
+    }
+    assert_int_equal(rx.slots[mu].counters.timeouts, 1);
+    assert_int_equal(rx.total.timeouts, 6 + 1);
+    assert_int_equal((tfm_can_rx_fault_mask(&rx) >> mu) & 1u, 1u);
+}
+
+/* One cycle of "send 2 frames (sync + commit) then go silent for 5 periods"
+ * on a slot, ticking every period. */
+static void send_then_lose(tfm_can_rx_t *rx, uint32_t id, uint32_t *t, uint8_t *c)
+{
+    for (uint32_t n = 0; n < 4u; n++) {
+        tfm_can_frame_t f = (id == LOADS) ? make_loads(*c) : make_mu_wheels(*c, 500);
+        *c = (uint8_t)((*c + 1u) & 0x0Fu);
+        (void)tfm_can_rx_frame(rx, &f, *t);
+        tfm_can_rx_tick(rx, *t);
+        *t += PERIOD_US;
+    }
+    for (uint32_t n = 0; n < 5u; n++) {
+        tfm_can_rx_tick(rx, *t);
+        *t += PERIOD_US;
+    }
+}
+
+/* Received, lost, received again, lost again: the optional slot's counters
+ * equal those of a required input fed the same way. */
+static void optional_after_first_frame_counts_like_required(void **state)
+{
+    (void)state;
+    const uint32_t mu = TFM_CAN_ROAD_MU_WHEELS_INDEX;
+    tfm_can_rx_t a;
+    tfm_can_rx_t b;
+    assert_int_equal(tfm_can_rx_init(&a, tfm_can_rx_inputs, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    assert_int_equal(tfm_can_rx_init(&b, tfm_can_rx_inputs, TFM_CAN_RX_INPUT_COUNT, T0), 0);
+    uint32_t ta = T0;
+    uint32_t tb = T0;
+    uint8_t ca = 0u;
+    uint8_t cb = 0u;
+    for (uint32_t round = 1; round <= 3u; round++) {
+        send_then_lose(&a, LOADS, &ta, &ca);
+        send_then_lose(&b, TFM_CAN_ROAD_MU_WHEELS_FRAME_ID, &tb, &cb);
+        const tfm_can_rx_counters_t *ka = &a.slots[LOADS_IDX].counters;
+        const tfm_can_rx_counters_t *kb = &b.slots[mu].counters;
+        assert_int_equal(kb->timeouts, round);
+        assert_int_equal(kb->timeouts, ka->timeouts);
+        assert_int_equal(kb->sync, ka->sync);
+        assert_int_equal(kb->accepted, ka->accepted);
+        assert_int_equal(kb->accepted, 3u * round);
+        assert_int_equal(kb->lost, ka->lost);
+        assert_int_equal(tfm_can_rx_status(&b, mu), TFM_CAN_RX_INVALID);
+        assert_int_equal(tfm_can_rx_status(&a, LOADS_IDX), TFM_CAN_RX_INVALID);
+        assert_int_equal((tfm_can_rx_fault_mask(&b) >> mu) & 1u, 1u);
+        assert_int_equal((tfm_can_rx_fault_mask(&a) >> LOADS_IDX) & 1u, 1u);
+    }
+    /* back once more: OK, not a fault */
+    tfm_can_frame_t f = make_mu_wheels(cb, 500);
+    assert_int_equal(tfm_can_rx_frame(&b, &f, tb), TFM_CAN_RX_SYNC);
+    f = make_mu_wheels((uint8_t)((cb + 1u) & 0x0Fu), 500);
+    assert_int_equal(tfm_can_rx_frame(&b, &f, tb + PERIOD_US), TFM_CAN_RX_ACCEPTED);
+    tfm_can_rx_tick(&b, tb + PERIOD_US);
+    assert_int_equal(tfm_can_rx_status(&b, mu), TFM_CAN_RX_OK);
+    assert_int_equal((tfm_can_rx_fault_mask(&b) >> mu) & 1u, 0u);
+    assert_int_equal(b.slots[mu].counters.timeouts, 3);
 }
 
 /* ---- hysteresis: +1 per bad frame, -1 per good, trip at 3, untrip at 0 ---- */
@@ -602,7 +791,7 @@ static void init_refuses_bad_tables(void **state)
 static void no_counter_no_crc_entry(void **state)
 {
     (void)state;
-    const tfm_can_rx_entry_t t[1] = { { 0x123, 4, 0, 0, 0, 0, 20, 2, 1, 1, 0, NULL } };
+    const tfm_can_rx_entry_t t[1] = { { 0x123, 4, 0, 0, 0, 0, 20, 2, 1, 1, 0u /* required */, NULL } };
     tfm_can_rx_t rx;
     assert_int_equal(tfm_can_rx_init(&rx, t, 1, 0), 0);
     tfm_can_frame_t f;
@@ -645,6 +834,10 @@ int main(void)
         cmocka_unit_test(hold_then_invalid_then_recover),
         cmocka_unit_test(timeout_survives_clock_wrap),
         cmocka_unit_test(never_received_times_out_once),
+        cmocka_unit_test(optional_flag_is_what_spares_the_slot),
+        cmocka_unit_test(optional_never_received_never_times_out),
+        cmocka_unit_test(optional_received_once_then_stopped_times_out_once),
+        cmocka_unit_test(optional_after_first_frame_counts_like_required),
         cmocka_unit_test(hysteresis_trip_and_untrip),
         cmocka_unit_test(counters_saturate),
         cmocka_unit_test(init_refuses_bad_tables),

@@ -427,13 +427,17 @@ static void state_init_run_degraded_safe(void **state)
     for (uint32_t w = 0; w < 4; w++) {
         forces_safe(&g, w);
     }
+    /* every Timeout* flag but that of the optional TFM_RoadMuWheels: never
+     * sent here, it is absent, not timed out */
     for (uint32_t i = 0; i < TFM_CAN_RX_INPUT_COUNT; i++) {
         assert_int_equal(tfm_can_signal_get(g.last[TFM_CAN_HEALTH_INDEX].data,
-                                            &tfm_can_messages[TFM_CAN_HEALTH_INDEX].signals[HEALTH_TIMEOUT0 + (int32_t)i]), 1);
+                                            &tfm_can_messages[TFM_CAN_HEALTH_INDEX].signals[HEALTH_TIMEOUT0 + (int32_t)i]),
+                         (i == TFM_CAN_ROAD_MU_WHEELS_INDEX) ? 0 : 1);
     }
-    /* the optional TFM_RoadMuWheels (never sent here) once at the start, the
-     * front, then all six */
-    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 1 + 1 + 6);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "TimeoutRoadMuWheels"), 0);
+    /* the front, then all six; nothing for the never sent TFM_RoadMuWheels */
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 1 + 6);
+    assert_int_equal(g.app.rx.slots[TFM_CAN_ROAD_MU_WHEELS_INDEX].counters.timeouts, 0);
     /* Recovery: inputs return -> first frame only re-synchronises, the second is accepted -> Run */
     g.inputs_on = 0x3Fu;
     fx_run(&g, 30);
@@ -457,6 +461,7 @@ static void timeout_within_three_periods_then_safe_value(void **state)
     while (g.app.cycle <= last + 30u) {
         fx_cycle(&g);
         assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x40u); /* only the optional, never sent TFM_RoadMuWheels */
+        assert_int_equal(tfm_can_rx_fault_mask(&g.app.rx), 0u);      /* ... which is absent, not a fault */
         if (g.ntx == TFM_APP_WHEEL_FRAMES) {
             forces_valid(&g, 0, 2);
         }
@@ -466,7 +471,8 @@ static void timeout_within_three_periods_then_safe_value(void **state)
     fx_cycle(&g);
     assert_int_equal(tfm_can_rx_invalid_mask(&g.app.rx), 0x7Fu);
     assert_int_equal(g.app.state, TFM_APP_STATE_SAFE);
-    assert_int_equal(g.app.rx.total.timeouts, 1 + 6); /* TFM_RoadMuWheels at the start, then the six */
+    assert_int_equal(tfm_can_rx_fault_mask(&g.app.rx), 0x3Fu);
+    assert_int_equal(g.app.rx.total.timeouts, 6); /* the six; the never sent TFM_RoadMuWheels not counted */
     /* the next 10 ms frames (cycle 530, 3 periods + 1 cycle after the last input
      * was due at 500) carry the safe value: status 4, zero forces */
     fx_run_to_forces(&g);
@@ -578,9 +584,13 @@ static void mu_wheels_absent_falls_back_to_mu_road_without_degrading(void **stat
         forces_valid(&g, w, 2);
     }
     fx_run(&g, 100);
-    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "TimeoutRoadMuWheels"), 1);
+    /* never received: absent, not timed out, not counted; MuFallback says the
+     * wheels use MuRoad */
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "TimeoutRoadMuWheels"), 0);
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "MuFallback"), 1);
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX, "State"), 1);
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 0);
+    assert_int_equal(g.app.rx.slots[TFM_CAN_ROAD_MU_WHEELS_INDEX].counters.timeouts, 0);
     /* neither source valid: the wheels output their safe value */
     g.v.qual_mu = 0u;
     fx_run(&g, 100);
@@ -796,7 +806,7 @@ static void bad_crc_and_counter_refused_and_counted(void **state)
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "CrcErrors"), 1);
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "CounterErrors"), 2);
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "DlcErrors"), 1);
-    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 1); /* the never sent TFM_RoadMuWheels, once */
+    assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "Timeouts"), 0); /* the never sent TFM_RoadMuWheels is not counted */
     assert_int_equal(sig(&g, TFM_CAN_HEALTH_INDEX + 2u, "RangeErrors"), 0);
     /* three accepted frames brought the score back to 0: untripped */
     assert_int_equal(g.app.state, TFM_APP_STATE_RUN);

@@ -792,11 +792,11 @@ static int soak_run(const soak_config_t *cfg, soak_result_t *res)
     res->counted[K_DLC] = rx->total.dlc;
     res->counted[K_RANGE] = rx->total.range;
     /* the optional TFM_RoadMuWheels is not sent by the soak (its wheels use the
-     * vehicle-wide MuRoad fallback throughout): its slot times out exactly
-     * once, 3 periods after start, and is not an injected fault */
-    const uint16_t optional_timeouts = rx->slots[TFM_CAN_ROAD_MU_WHEELS_INDEX].counters.timeouts;
-    SOAK_EXPECT(&s, optional_timeouts == 1u, "the never-sent TFM_RoadMuWheels did not time out exactly once");
-    res->counted[K_TIMEOUT] = (uint32_t)rx->total.timeouts - optional_timeouts;
+     * vehicle-wide MuRoad fallback throughout): never received, it is absent,
+     * never times out, so every counted timeout is an injected one */
+    SOAK_EXPECT(&s, rx->slots[TFM_CAN_ROAD_MU_WHEELS_INDEX].counters.timeouts == 0u,
+                "the never-sent TFM_RoadMuWheels timed out");
+    res->counted[K_TIMEOUT] = rx->total.timeouts;
     res->counted[K_FOREIGN] = rx->ignored;
     for (int k = 0; k < K_COUNT; k++) {
         if (res->injected[k] >= 0xFFFFu) {

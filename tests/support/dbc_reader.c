@@ -422,15 +422,18 @@ static int parse_ba(cur_t *c, dbc_file_t *f)
             free(attr);
             return fail(c, "BA_ for unknown message %llu", id);
         }
-        if (strcmp(attr, "GenMsgCycleTime") == 0 || strcmp(attr, "TfmE2EDataId") == 0) {
+        if (strcmp(attr, "GenMsgCycleTime") == 0 || strcmp(attr, "TfmE2EDataId") == 0 ||
+            strcmp(attr, "TfmOptional") == 0) {
             if (read_int(c, &v, attr)) {
                 free(attr);
                 return -1;
             }
             if (strcmp(attr, "GenMsgCycleTime") == 0) {
                 m->cycle_time_ms = v;
-            } else {
+            } else if (strcmp(attr, "TfmE2EDataId") == 0) {
                 m->data_id = v;
+            } else {
+                m->optional = v;
             }
             r = expect(c, ';', "after the attribute value");
         } else {
