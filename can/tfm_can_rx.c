@@ -268,14 +268,14 @@ uint32_t tfm_can_rx_invalid_mask(const tfm_can_rx_t *rx)
 
 uint32_t tfm_can_rx_fault_mask(const tfm_can_rx_t *rx)
 {
-    uint32_t mask = 0u;
-    if (rx == NULL) {
-        return 0xFFFFFFFFu;
-    }
-    for (uint32_t i = 0u; i < rx->count; i++) {
-        if ((rx->slots[i].status == (uint8_t)TFM_CAN_RX_INVALID) &&
-            (slot_absent(&rx->table[i], &rx->slots[i]) == 0u)) {
-            mask |= (1u << i);
+    uint32_t mask = 0xFFFFFFFFu;
+    if (rx != NULL) {
+        mask = 0u;
+        for (uint32_t i = 0u; i < rx->count; i++) {
+            if ((rx->slots[i].status == (uint8_t)TFM_CAN_RX_INVALID) &&
+                (slot_absent(&rx->table[i], &rx->slots[i]) == 0u)) {
+                mask |= (1u << i);
+            }
         }
     }
     return mask;
@@ -284,11 +284,10 @@ uint32_t tfm_can_rx_fault_mask(const tfm_can_rx_t *rx)
 uint32_t tfm_can_rx_optional_mask(const tfm_can_rx_t *rx)
 {
     uint32_t mask = 0u;
-    if (rx == NULL) {
-        return 0u;
-    }
-    for (uint32_t i = 0u; i < rx->count; i++) {
-        mask |= ((uint32_t)rx->table[i].optional & 1u) << i;
+    if (rx != NULL) {
+        for (uint32_t i = 0u; i < rx->count; i++) {
+            mask |= ((uint32_t)rx->table[i].optional & 1u) << i;
+        }
     }
     return mask;
 }
