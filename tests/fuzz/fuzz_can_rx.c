@@ -13,7 +13,10 @@
  * Oracles: result codes consistent with the counters (each result adds
  * exactly one to its counter, totals = sum of slots, unless saturated);
  * statuses are INVALID / OK / HOLD; get() leaves out untouched when INVALID;
- * a refused frame never changes the committed payload.
+ * a refused frame never changes the committed payload; an optional slot
+ * (fuzzed table: bit 7 of the descriptor byte) that has not committed a frame
+ * has never timed out and is not in the fault mask; the fault mask is the
+ * invalid mask without such slots.
  */
 #include <string.h>
 
@@ -65,6 +68,15 @@ static void check_totals(const tfm_can_rx_t *rx)
             FUZZ_CHECK(memcmp(out, sl->data, 8u) == 0);
         }
         FUZZ_CHECK(((tfm_can_rx_invalid_mask(rx) >> i) & 1u) == (uint32_t)(st == TFM_CAN_RX_INVALID));
+        const uint32_t absent = (uint32_t)((rx->table[i].optional != 0u) && (sl->has_data == 0u));
+        if (absent != 0u) {
+            FUZZ_CHECK(sl->counters.timeouts == 0u);
+            FUZZ_CHECK(sl->timed_out == 0u);
+            FUZZ_CHECK(st == TFM_CAN_RX_INVALID);
+        }
+        FUZZ_CHECK(((tfm_can_rx_fault_mask(rx) >> i) & 1u) ==
+                   (uint32_t)((st == TFM_CAN_RX_INVALID) && (absent == 0u)));
+        FUZZ_CHECK(((tfm_can_rx_optional_mask(rx) >> i) & 1u) == (uint32_t)rx->table[i].optional);
     }
     FUZZ_CHECK(tfm_can_rx_status(rx, rx->count) == TFM_CAN_RX_INVALID);
     FUZZ_CHECK(tfm_can_rx_status(rx, 0xFFFFFFFFu) == TFM_CAN_RX_INVALID);
@@ -110,6 +122,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             e->score_max = fuzz_u8(&in);
             const uint8_t d = fuzz_u8(&in);
             e->desc = (d < TFM_CAN_MESSAGE_COUNT) ? &tfm_can_messages[d] : NULL;
+            e->optional = (uint8_t)(d >> 7); /* the byte's high bit: format unchanged */
         }
         tab = table;
     }
