@@ -193,7 +193,14 @@ tfm_can_rx_result_t tfm_can_rx_frame(tfm_can_rx_t *rx, const tfm_can_frame_t *fr
         return reject(rx, i, TFM_CAN_RX_REJECT_RANGE);
     }
     /* 6. commit */
-    (void)memcpy(s->data, frame->data, e->length);
+    /* every message of the DBC is 8 bytes: a constant-size copy (two word
+     * moves; a variable-size memcpy is a library call, ~2 % of the host
+     * replay time); shorter entries copy their own length as before */
+    if (e->length == 8u) {
+        (void)memcpy(s->data, frame->data, 8u);
+    } else {
+        (void)memcpy(s->data, frame->data, e->length);
+    }
     s->last_good_us = now_us;
     s->has_data = 1u;
     s->timed_out = 0u;

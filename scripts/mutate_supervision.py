@@ -38,6 +38,8 @@ START_MARK = "static void inc16("
 EQUIVALENT = {
     ("*c = (uint16_t)((v > 0xFFFFu) ? 0xFFFFu : v);", ">", ">="):
         "v == 0xFFFF saturates to 0xFFFF either way",
+    ("if (e->length == 8u) {", "==", "!="):
+        "both branches copy e->length bytes (the 8-byte branch is the same copy with a constant size, for speed)",
 }
 
 FLAGS = ["-std=c11", "-Wall", "-Wextra", "-Wconversion", "-Wsign-conversion", "-Wshadow",
