@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "hs_ecu.h"
+#include "hs_est_options.h"
 #include "hs_sim.h"
 #include "hs_truth.h"
 #include "tfm_default_calibration.h"
@@ -142,7 +143,7 @@ static void plot(const options_t *o, const hs_scenario_t *sc)
         "plot f u 1:39 w l t 'FL', f u 1:40 w l t 'FR', f u 1:41 w l t 'RL', f u 1:42 w l t 'RR'\n"
         "unset multiplot\n",
         o->out_dir, sc->name, sc->name, sc->description,
-        o->model == 1 ? "gim" : (o->model == 2 ? "table" : "dugoff"),
+        hs_est_model_name((uint32_t)o->model),
         tcs ? "" : ", f u 1:31 w l lw 2 t 'Fy truth FL', f u 1:35 w l t 'Fy estimate FL'");
     char path[1100];
     snprintf(path, sizeof path, "%s/%s.gp", o->out_dir, sc->name);
@@ -176,12 +177,12 @@ static hs_sim_options_t run_options(const options_t *o, hs_truth_t *truth, hs_ec
 
 static const char *model_name(int m)
 {
-    return m == 1 ? "gim" : (m == 2 ? "table" : "dugoff");
+    return hs_est_model_name((uint32_t)m);
 }
 
 static const char *combine_name(int c)
 {
-    return c == 1 ? "native" : "ellipse";
+    return hs_est_combine_name((uint32_t)c);
 }
 
 /* ", \"KEY\": [a, b, c, d]" */
@@ -213,17 +214,15 @@ int main(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(a, "--model") == 0 && i + 1 < argc) {
-            const char *m = argv[++i];
-            o.model = strcmp(m, "dugoff") == 0 ? 0 : strcmp(m, "gim") == 0 ? 1 : strcmp(m, "table") == 0 ? 2 : -1;
-            if (o.model < 0) {
-                fprintf(stderr, "tirefm_sim: --model: `%s` is not dugoff, gim or table\n", m);
+            char msg[160];
+            if (hs_est_parse_model(argv[++i], &o.model, msg, sizeof msg) != 0) {
+                fprintf(stderr, "tirefm_sim: %s\n", msg);
                 return 2;
             }
         } else if (strcmp(a, "--combine") == 0 && i + 1 < argc) {
-            const char *c = argv[++i];
-            o.combine = strcmp(c, "ellipse") == 0 ? 0 : strcmp(c, "native") == 0 ? 1 : -1;
-            if (o.combine < 0) {
-                fprintf(stderr, "tirefm_sim: --combine: `%s` is not ellipse or native\n", c);
+            char msg[160];
+            if (hs_est_parse_combine(argv[++i], &o.combine, msg, sizeof msg) != 0) {
+                fprintf(stderr, "tirefm_sim: %s\n", msg);
                 return 2;
             }
         } else if (strcmp(a, "--if") == 0 && i + 1 < argc) {

@@ -1,0 +1,61 @@
+/**
+ * @file hs_est_options.c
+ * @brief Command-line names of the estimator configuration; see hs_est_options.h.
+ */
+#include "hs_est_options.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* index = tfm_est_model_t / tfm_est_combine_t */
+static const char *const k_models[] = {"dugoff", "gim", "table"};
+static const char *const k_combines[] = {"ellipse", "native"};
+
+#define COUNT(a) (sizeof (a) / sizeof (a)[0])
+
+static int lookup(const char *name, const char *const *names, size_t n)
+{
+    for (size_t i = 0u; name != NULL && i < n; i++) {
+        if (strcmp(name, names[i]) == 0) {
+            return (int)i;
+        }
+    }
+    return -1;
+}
+
+int hs_est_parse_model(const char *name, int *model, char *err, size_t err_size)
+{
+    const int m = lookup(name, k_models, COUNT(k_models));
+    if (m < 0) {
+        snprintf(err, err_size, "--model: `%s` is not dugoff, gim or table", name != NULL ? name : "");
+        return -1;
+    }
+    *model = m;
+    return 0;
+}
+
+int hs_est_parse_combine(const char *name, int *combine, char *err, size_t err_size)
+{
+    const int c = lookup(name, k_combines, COUNT(k_combines));
+    if (c < 0) {
+        snprintf(err, err_size, "--combine: `%s` is not ellipse or native", name != NULL ? name : "");
+        return -1;
+    }
+    *combine = c;
+    return 0;
+}
+
+const char *hs_est_model_name(uint32_t model)
+{
+    return model < COUNT(k_models) ? k_models[model] : "unknown";
+}
+
+const char *hs_est_combine_name(uint32_t combine)
+{
+    return combine < COUNT(k_combines) ? k_combines[combine] : "unknown";
+}
+
+const char *hs_est_combine_in_use(uint32_t model, uint32_t combine)
+{
+    return hs_est_combine_name(model == (uint32_t)TFM_EST_MODEL_TABLE ? (uint32_t)TFM_EST_COMBINE_ELLIPSE : combine);
+}

@@ -1,0 +1,49 @@
+/**
+ * @file hs_est_options.h
+ * @brief Command-line names of the estimator configuration, shared by the
+ *        host programs tirefm_sim, tirefm_replay and tirefm_ecu (host code:
+ *        string handling, no stream I/O; the ECU libraries stay free of it).
+ *
+ *   --model M     dugoff (TFM_EST_MODEL_DUGOFF, default) | gim | table
+ *   --combine C   ellipse (TFM_EST_COMBINE_ELLIPSE, default) | native
+ *
+ * A bad value gives the message every program prints after its name:
+ *   "--model: `X` is not dugoff, gim or table"
+ *   "--combine: `X` is not ellipse or native"
+ */
+#ifndef HS_EST_OPTIONS_H
+#define HS_EST_OPTIONS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tfm_estimator.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Parse an estimator model name into *model (tfm_est_model_t).
+ *  Returns 0, or -1 with "--model: `NAME` is not dugoff, gim or table" in err. */
+int hs_est_parse_model(const char *name, int *model, char *err, size_t err_size);
+
+/** Parse a combined-slip form name into *combine (tfm_est_combine_t).
+ *  Returns 0, or -1 with "--combine: `NAME` is not ellipse or native" in err. */
+int hs_est_parse_combine(const char *name, int *combine, char *err, size_t err_size);
+
+/** "dugoff", "gim", "table" (any other value: "unknown"). */
+const char *hs_est_model_name(uint32_t model);
+
+/** "ellipse", "native" (any other value: "unknown"). */
+const char *hs_est_combine_name(uint32_t combine);
+
+/** Which combination an estimator configuration really uses: the table model
+ *  always combines on the ellipse (tfm_est_config_t::combine is ignored), so
+ *  for it this is "ellipse" whatever `combine` says. */
+const char *hs_est_combine_in_use(uint32_t model, uint32_t combine);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HS_EST_OPTIONS_H */
