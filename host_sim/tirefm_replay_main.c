@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hs_est_options.h"
 #include "hs_replay.h"
 #include "hs_replay_gen.h"
 #include "tfm_blob.h"
@@ -43,6 +44,14 @@ static void usage(FILE *fp)
 "  --skip-bad       skip malformed lines (counted, the first 5 reported as file:line)\n"
 "                   instead of stopping at the first\n"
 "  --tables BLOB    calibration blob (default: the built-in 205/55R16 calibration)\n"
+"  --model M        estimator model: dugoff (default), gim or table (the table model\n"
+"                   needs the blob's mu-slip curve tables; the built-in one has them)\n"
+"                     tirefm_replay drive.log --model gim --out ecu_gim.log\n"
+"  --combine C      combined slip of the estimator: ellipse (default: pure-slip\n"
+"                   forces scaled onto the friction ellipse) or native (the model's\n"
+"                   own combined-slip form, then the ellipse bound; the table model\n"
+"                   always uses the ellipse)\n"
+"                     tirefm_replay split_mu.log --combine native --out ecu_native.log\n"
 "  --absolute       the stamps are ECU time: cycle = floor(t / 1 ms) (default: rebase,\n"
 "                   cycle 0 = the first frame's stamp rounded down to 1 ms)\n"
 "  --tail-ms N      run N more cycles after the cycle of the last frame (default 0)\n"
@@ -60,6 +69,7 @@ static void usage(FILE *fp)
 "                     tirefm_ecu --if vcan0 &  tirefm_replay drive.log --realtime --if vcan0 --out ecu.log\n"
 "  --linger-ms N    (real time) keep recording N ms after the last frame (default 200)\n"
 "  --prio N         (real time) SCHED_FIFO priority 1..99 when permitted (default 50; 0: no)\n"
+"                   (--model / --combine are options of that ECU process: tirefm_ecu)\n"
 "\n"
 "  --gen-log CYCLES write a generated input log of CYCLES ms (scripted braking\n"
 "                   manoeuvre, host_sim/hs_replay_gen.h) to --out and exit;\n"
@@ -134,6 +144,7 @@ int main(int argc, char **argv)
     int realtime = 0, faults = 0, foreign = 0, quiet = 0;
     uint64_t gen_cycles = 0u, linger_ms = 200u;
     int gen = 0;
+    int estimator_given = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -141,7 +152,8 @@ int main(int argc, char **argv)
                           strcmp(a, "--tail-ms") == 0 || strcmp(a, "--max-cycles") == 0 ||
                           strcmp(a, "--out-iface") == 0 || strcmp(a, "--if") == 0 ||
                           strcmp(a, "--linger-ms") == 0 || strcmp(a, "--gen-log") == 0 ||
-                          strcmp(a, "--max-gap-s") == 0 || strcmp(a, "--prio") == 0;
+                          strcmp(a, "--max-gap-s") == 0 || strcmp(a, "--prio") == 0 ||
+                          strcmp(a, "--model") == 0 || strcmp(a, "--combine") == 0;
         if (takes && v == NULL) {
             fprintf(stderr, "tirefm_replay: %s needs a value (see --help)\n", a);
             return EXIT_USAGE;
@@ -156,6 +168,21 @@ int main(int argc, char **argv)
             expect_path = v;
         } else if (strcmp(a, "--tables") == 0) {
             tables = v;
+        } else if (strcmp(a, "--model") == 0 || strcmp(a, "--combine") == 0) {
+            char msg[160];
+            int value = 0;
+            const int rc = (a[2] == 'm') ? hs_est_parse_model(v, &value, msg, sizeof msg)
+                                         : hs_est_parse_combine(v, &value, msg, sizeof msg);
+            if (rc != 0) {
+                fprintf(stderr, "tirefm_replay: %s\n", msg);
+                return EXIT_USAGE;
+            }
+            estimator_given = 1;
+            if (a[2] == 'm') {
+                cfg.app.estimator.model = (uint32_t)value;
+            } else {
+                cfg.app.estimator.combine = (uint32_t)value;
+            }
         } else if (strcmp(a, "--skip-bad") == 0) {
             cfg.skip_bad = 1;
         } else if (strcmp(a, "--absolute") == 0) {
@@ -257,6 +284,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "tirefm_replay: --realtime and --if IFACE go together (see --help)\n");
         return EXIT_USAGE;
     }
+    if (realtime && estimator_given) {
+        fprintf(stderr, "tirefm_replay: --model / --combine configure the in-process ECU; with --realtime the ECU is "
+                        "another process (give them to tirefm_ecu)\n");
+        return EXIT_USAGE;
+    }
     if (realtime && expect_path != NULL) {
         fprintf(stderr, "tirefm_replay: --expect compares virtual-time outputs; not with --realtime\n");
         return EXIT_USAGE;
@@ -289,6 +321,11 @@ int main(int argc, char **argv)
             hs_replay_print_summary(stderr, &st);
         }
     } else {
+        if (!quiet) {
+            fprintf(stderr, "tirefm_replay: virtual time, calibration %s, estimator model %s (%s combined slip)\n",
+                    (tables != NULL) ? tables : "built-in", hs_est_model_name(cfg.app.estimator.model),
+                    hs_est_combine_in_use(cfg.app.estimator.model, cfg.app.estimator.combine));
+        }
         hs_replay_expect_t ex;
         if (expect_path != NULL && hs_replay_expect_open(&ex, expect_path) != 0) {
             fprintf(stderr, "tirefm_replay: %s\n", ex.err);
