@@ -32,6 +32,7 @@
 #include <string.h>
 #include <sys/mman.h>
 
+#include "hs_est_options.h" /* host helper (host_sim/): option names, not part of the ECU library */
 #include "tfm_app.h"
 #include "tfm_blob.h"
 #include "tfm_can_msgs.h"
@@ -75,6 +76,14 @@ static void usage(FILE *fp)
 "  --tables BLOB    calibration blob (lut_gen tables ... DIR/<tire>.blob); default:\n"
 "                   the built-in calibration (205/55R16, firmware/tfm_default_calibration.c)\n"
 "                     tirefm_ecu --if vcan0 --tables build/lut/racing-slick/racing-slick.blob\n"
+"  --model M        estimator model: dugoff (default), gim or table (the table model\n"
+"                   needs the blob's mu-slip curve tables; the built-in one has them)\n"
+"                     tirefm_ecu --if vcan0 --model gim\n"
+"  --combine C      combined slip of the estimator: ellipse (default: pure-slip\n"
+"                   forces scaled onto the friction ellipse) or native (the model's\n"
+"                   own combined-slip form, then the ellipse bound; the table model\n"
+"                   always uses the ellipse)\n"
+"                     tirefm_ecu --virtual --input split_mu.log --combine native --log out.log\n"
 "  --cycles N       stop after N cycles (default: until SIGINT/SIGTERM; --virtual:\n"
 "                   until the cycle after the last input frame)\n"
 "                     tirefm_ecu --if vcan0 --cycles 10000\n"
@@ -113,6 +122,8 @@ typedef struct {
     const char *iface;
     int virtual_bus;
     const char *tables;
+    int model;            /* tfm_est_model_t */
+    int combine;          /* tfm_est_combine_t */
     uint64_t cycles;      /* 0 = unlimited */
     int cycles_given;
     const char *log;
@@ -180,6 +191,8 @@ static int parse_args(int argc, char **argv, options_t *o)
 {
     memset(o, 0, sizeof *o);
     o->prio = 50;
+    o->model = (int)TFM_EST_MODEL_DUGOFF;
+    o->combine = (int)TFM_EST_COMBINE_ELLIPSE;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -202,6 +215,15 @@ static int parse_args(int argc, char **argv, options_t *o)
         } else if (strcmp(a, "--tables") == 0) {
             NEED_VALUE();
             o->tables = v;
+        } else if (strcmp(a, "--model") == 0 || strcmp(a, "--combine") == 0) {
+            NEED_VALUE();
+            char msg[160];
+            const int rc = (a[2] == 'm') ? hs_est_parse_model(v, &o->model, msg, sizeof msg)
+                                         : hs_est_parse_combine(v, &o->combine, msg, sizeof msg);
+            if (rc != 0) {
+                fprintf(stderr, "tirefm_ecu: %s\n", msg);
+                return -1;
+            }
         } else if (strcmp(a, "--cycles") == 0) {
             NEED_VALUE();
             if (parse_u64(v, &o->cycles) != 0 || o->cycles == 0u) {
@@ -494,13 +516,15 @@ int main(int argc, char **argv)
     }
     tfm_app_config_t cfg;
     tfm_app_default_config(&cfg);
+    cfg.estimator.model = (uint32_t)o.model;
+    cfg.estimator.combine = (uint32_t)o.combine;
     tfm_est_detail_t detail;
     memset(&detail, 0, sizeof detail);
     tfm_est_status_t es = tfm_app_init(&app, &blob, &cfg, &detail);
     if (es != TFM_EST_OK) {
-        fprintf(stderr, "tirefm_ecu: the estimator refuses the calibration: %s (table %s, axis %u, field %u)\n",
+        fprintf(stderr, "tirefm_ecu: the estimator refuses the calibration: %s (table %s, axis %u, field %u)%s\n",
                 tfm_est_status_name(es), tfm_est_table_name(detail.table_id), (unsigned)detail.axis,
-                (unsigned)detail.field);
+                (unsigned)detail.field, hs_est_refusal_hint(cfg.estimator.model, es, detail.table_id));
         return EXIT_CALIBRATION;
     }
     if (o.input != NULL && load_input(&o) != 0) {
@@ -563,8 +587,9 @@ int main(int argc, char **argv)
         set_realtime(&o, sched, sizeof sched);
     }
     if (!o.quiet) {
-        fprintf(stderr, "tirefm_ecu: %s on %s, 1 ms cycle, %s\n",
-                paced ? "real time" : "virtual time", bus_name, sched);
+        fprintf(stderr, "tirefm_ecu: %s on %s, 1 ms cycle, %s, estimator model %s (%s combined slip)\n",
+                paced ? "real time" : "virtual time", bus_name, sched, hs_est_model_name(cfg.estimator.model),
+                hs_est_combine_in_use(cfg.estimator.model, cfg.estimator.combine));
     }
 
     tfm_hal_periodic_t timer;

@@ -10,6 +10,7 @@
 #include "tfm_hal_can.h"
 #include "tfm_hal_time.h"
 
+#include "hs_est_options.h"
 #include "tfm_blob.h"
 #include "tfm_can_msgs.h"
 
@@ -102,8 +103,9 @@ int hs_ecu_init(hs_ecu_t *e, const uint8_t *blob, size_t blob_size, int model, i
     tfm_est_detail_t detail;
     tfm_est_status_t st = tfm_app_init(&e->app, &view, &cfg, &detail);
     if (st != TFM_EST_OK) {
-        snprintf(err, err_size, "estimator refused the calibration: %s (table %s)",
-                 tfm_est_status_name(st), tfm_est_table_name(detail.table_id));
+        snprintf(err, err_size, "estimator refused the calibration: %s (table %s)%s",
+                 tfm_est_status_name(st), tfm_est_table_name(detail.table_id),
+                 hs_est_refusal_hint(cfg.estimator.model, st, detail.table_id));
         return -1;
     }
     return open_vbus(e, err, err_size);

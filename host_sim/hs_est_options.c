@@ -7,6 +7,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "tfm_tables.h"
+
 /* index = tfm_est_model_t / tfm_est_combine_t */
 static const char *const k_models[] = {"dugoff", "gim", "table"};
 static const char *const k_combines[] = {"ellipse", "native"};
@@ -58,4 +60,14 @@ const char *hs_est_combine_name(uint32_t combine)
 const char *hs_est_combine_in_use(uint32_t model, uint32_t combine)
 {
     return hs_est_combine_name(model == (uint32_t)TFM_EST_MODEL_TABLE ? (uint32_t)TFM_EST_COMBINE_ELLIPSE : combine);
+}
+
+const char *hs_est_refusal_hint(uint32_t model, tfm_est_status_t status, uint32_t table_id)
+{
+    const int curve = table_id >= (uint32_t)TFM_TABLE_SET_CURVE_FIRST && table_id <= (uint32_t)TFM_TABLE_SET_CURVE_LAST;
+    if (model == (uint32_t)TFM_EST_MODEL_TABLE && status == TFM_EST_ERR_MISSING_TABLE && curve) {
+        return "; --model table needs the mu-slip curve tables MUX_BRAKE_CURVE, MUX_DRIVE_CURVE, MUY_CURVE and "
+               "TRAIL_CURVE (lut_gen tables writes them)";
+    }
+    return "";
 }

@@ -42,6 +42,13 @@ const char *hs_est_combine_name(uint32_t combine);
  *  for it this is "ellipse" whatever `combine` says. */
 const char *hs_est_combine_in_use(uint32_t model, uint32_t combine);
 
+/** Why an estimator refusal comes from the chosen model, to append to the
+ *  refusal message: for the table model and a missing mu-slip curve table
+ *  (TFM_TABLE_SET_CURVE_FIRST..LAST) "; --model table needs the mu-slip curve
+ *  tables MUX_BRAKE_CURVE, MUX_DRIVE_CURVE, MUY_CURVE and TRAIL_CURVE (lut_gen
+ *  tables writes them)"; otherwise "". */
+const char *hs_est_refusal_hint(uint32_t model, tfm_est_status_t status, uint32_t table_id);
+
 #ifdef __cplusplus
 }
 #endif
