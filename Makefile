@@ -189,7 +189,9 @@ test-can-decode: deps-py $(BUILD)/host/bin/tirefm_decode
 # ---- integration: log replay (host_sim/tirefm_replay) on the golden logs ----
 # tests/integration/replay/replay_check.sh: golden input -> golden outputs bit for
 # bit (--expect), anomaly reports, malformed lines, same frames as tirefm_ecu
-# --virtual, python-can ASC / BLF round trip. Regenerating the golden:
+# --virtual, --model / --combine of both programs (explicit defaults = the golden,
+# other choices differ deterministically and agree between the two, usage and
+# calibration errors), python-can ASC / BLF round trip. Regenerating the golden:
 # tests/integration/replay/README.md.
 .PHONY: test-replay
 test-integration: test-replay

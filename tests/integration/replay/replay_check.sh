@@ -7,6 +7,11 @@
 #   4. a changed golden frame -> exit 1 naming both line numbers; a malformed line ->
 #      exit 5 with file:line, --skip-bad counts it and the outputs still match
 #   5. tirefm_replay equals tirefm_ecu --virtual on a fault-free log (same frames out)
+#   5a. estimator options of both (--model dugoff|gim|table, --combine ellipse|native,
+#      host_sim/hs_est_options.h): the explicit defaults reproduce the golden bit for bit,
+#      other choices give other, deterministic outputs (the same in both programs),
+#      bad values are usage errors (exit 2) naming the option and the accepted values,
+#      the table model on a blob without the mu-slip curve tables is refused (exit 4)
 #   6. (python3-can) the golden input written as Vector ASC and as BLF by python-can,
 #      converted back to candump by `python3 -m can.logconvert`, replays to the same
 #      outputs bit for bit
@@ -77,6 +82,73 @@ then ok "--skip-bad: counted, reported, outputs still match"; else bad "--skip-b
 "$replay" > /dev/null 2>&1; [ $? -eq 2 ] && ok "no LOG -> exit 2" || bad "no LOG -> exit 2"
 "$replay" "$here/golden_in.log" --tables /nonexistent > /dev/null 2>&1; [ $? -eq 4 ] && ok "bad --tables -> exit 4" || bad "bad --tables -> exit 4"
 
+# estimator options: the explicit defaults are the golden; other choices differ, deterministically
+"$replay" "$here/golden_in.log" --model dugoff --combine ellipse --out /dev/null --expect "$here/golden_out.log" \
+    2> "$out/err_est.txt"; rc=$?
+if [ $rc -eq 0 ] && grep -q "output matches" "$out/err_est.txt" &&
+   grep -q "^tirefm_replay: virtual time, calibration built-in, estimator model dugoff (ellipse combined slip)$" "$out/err_est.txt"
+then ok "--model dugoff --combine ellipse reproduces the golden bit for bit (startup line names them)"
+else bad "--model dugoff --combine ellipse (rc=$rc): $(grep -v '^replay: .*golden_in.log:' "$out/err_est.txt")"; fi
+for est in "--combine native" "--model gim" "--model table" "--model gim --combine native"; do
+    tag=$(echo "$est" | tr -d ' -')
+    "$replay" "$here/golden_in.log" $est --out "$out/est_${tag}_1.log" 2> "$out/err_$tag.txt"; rc1=$?
+    "$replay" "$here/golden_in.log" $est --out "$out/est_${tag}_2.log" --quiet 2>/dev/null; rc2=$?
+    m=$(echo " $est" | sed -n 's/.*--model \([a-z]*\).*/\1/p'); m=${m:-dugoff}
+    c=$(echo " $est" | sed -n 's/.*--combine \([a-z]*\).*/\1/p'); c=${c:-ellipse}
+    if [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ -s "$out/est_${tag}_1.log" ] && cmp -s "$out/est_${tag}_1.log" "$out/est_${tag}_2.log" &&
+       ! cmp -s "$out/est_${tag}_1.log" "$here/golden_out.log" &&
+       grep -q "estimator model $m ($c combined slip)$" "$out/err_$tag.txt"
+    then ok "$est: $(wc -l < "$out/est_${tag}_1.log") frames, two runs identical, differ from the golden ($(cmp "$out/est_${tag}_1.log" "$here/golden_out.log" | sed 's/.*, //'))"
+    else bad "$est (rc=$rc1/$rc2): deterministic and different from the golden?"; fi
+done
+if ! cmp -s "$out/est_combinenative_1.log" "$out/est_modelgim_1.log" && ! cmp -s "$out/est_modelgim_1.log" "$out/est_modeltable_1.log" &&
+   ! cmp -s "$out/est_combinenative_1.log" "$out/est_modelgimcombinenative_1.log"
+then ok "native, gim, table and gim + native outputs all differ"; else bad "two estimator choices gave the same outputs"; fi
+"$replay" "$here/golden_in.log" --model table --combine native --out "$out/est_tn.log" 2> "$out/err_tn.txt"
+if cmp -s "$out/est_tn.log" "$out/est_modeltable_1.log" && grep -q "estimator model table (ellipse combined slip)$" "$out/err_tn.txt"
+then ok "--model table ignores --combine native (always the ellipse; stated)"; else bad "--model table --combine native"; fi
+usage_check() { # what expected-message command...
+    local name=$1 want=$2; shift 2
+    "$@" > /dev/null 2> "$out/err_u.txt"; local rc=$?
+    if [ $rc -eq 2 ] && grep -qxF "$want" "$out/err_u.txt"; then ok "$name: exit 2, '$want'"
+    else bad "$name: exit $rc, expected 2 and '$want': $(cat "$out/err_u.txt")"; fi
+}
+usage_check "tirefm_replay --model pacejka" 'tirefm_replay: --model: `pacejka` is not dugoff, gim or table' "$replay" "$here/golden_in.log" --model pacejka
+usage_check "tirefm_replay --model Dugoff" 'tirefm_replay: --model: `Dugoff` is not dugoff, gim or table' "$replay" "$here/golden_in.log" --model Dugoff
+usage_check "tirefm_replay --combine elipse" 'tirefm_replay: --combine: `elipse` is not ellipse or native' "$replay" "$here/golden_in.log" --combine elipse
+usage_check "tirefm_replay --combine ''" 'tirefm_replay: --combine: `` is not ellipse or native' "$replay" "$here/golden_in.log" --combine ""
+usage_check "tirefm_replay --model" 'tirefm_replay: --model needs a value (see --help)' "$replay" "$here/golden_in.log" --model
+"$replay" "$here/golden_in.log" --realtime --if vbus:est --model gim > /dev/null 2> "$out/err_u.txt"; rc=$?
+if [ $rc -eq 2 ] && grep -q "with --realtime the ECU is another process" "$out/err_u.txt"; then ok "--realtime --model: exit 2 (the ECU is another process)"
+else bad "--realtime --model (rc=$rc): $(cat "$out/err_u.txt")"; fi
+if "$replay" --help | grep -q -- "--model M  *estimator model: dugoff (default), gim or table" &&
+   "$replay" --help | grep -q -- "--combine C  *combined slip of the estimator: ellipse (default"
+then ok "--help documents --model and --combine"; else bad "--help lacks --model / --combine"; fi
+# the built-in calibration without its mu-slip curve tables (directory entries 32..35 dropped, CRC redone)
+"$py" - "$out/nocurve.blob" "$here/../../../firmware/tfm_default_calibration.c" <<'PY'
+import re, struct, sys, zlib
+src = open(sys.argv[2]).read()
+body = src[src.index('] = {') + 5:]
+b = bytearray(int(x, 16) for x in re.findall(r'0x([0-9A-Fa-f]{2})', body[:body.index('};')]))
+n, off = struct.unpack_from('<H', b, 14)[0], struct.unpack_from('<I', b, 20)[0]
+keep = [bytes(b[off + 20 * i:off + 20 * i + 20]) for i in range(n)]
+keep = [d for d in keep if not 32 <= struct.unpack_from('<H', d, 0)[0] <= 35]
+for i, d in enumerate(keep):
+    b[off + 20 * i:off + 20 * i + 20] = d
+struct.pack_into('<H', b, 14, len(keep))
+struct.pack_into('<I', b, len(b) - 4, zlib.crc32(bytes(b[:-4])))
+open(sys.argv[1], 'wb').write(b)
+PY
+nocurve_msg="the estimator refuses the calibration: missing table (table MUX_BRAKE_CURVE"
+nocurve_hint="--model table needs the mu-slip curve tables MUX_BRAKE_CURVE, MUX_DRIVE_CURVE, MUY_CURVE and TRAIL_CURVE"
+"$replay" "$here/golden_in.log" --tables "$out/nocurve.blob" --out "$out/nocurve_out.log" --quiet 2>/dev/null; rc=$?
+if [ $rc -eq 0 ] && cmp -s <(grep -v ' 301#' "$out/nocurve_out.log") <(grep -v ' 301#' "$out/out.log")
+then ok "blob without curve tables: dugoff outputs unchanged (but TFM_HealthCalib's CRC)"
+else bad "blob without curve tables, dugoff (rc=$rc)"; fi
+"$replay" "$here/golden_in.log" --tables "$out/nocurve.blob" --model table --out /dev/null 2> "$out/err_nc.txt"; rc=$?
+if [ $rc -eq 4 ] && grep -qF "tirefm_replay: $nocurve_msg" "$out/err_nc.txt" && grep -qF -- "$nocurve_hint" "$out/err_nc.txt"
+then ok "--model table on a blob without curve tables: exit 4, says so"; else bad "--model table, no curves (rc=$rc): $(cat "$out/err_nc.txt")"; fi
+
 # same frames out as the ECU program in virtual mode
 if [ -x "$bin/tirefm_ecu" ]; then
     "$replay" --gen-log 3000 --foreign --out "$out/clean.log" --quiet
@@ -84,6 +156,33 @@ if [ -x "$bin/tirefm_ecu" ]; then
     "$replay" "$out/clean.log" --out "$out/clean_out.log" --out-iface vbus --quiet 2>/dev/null
     if cmp -s "$out/ecu.log" "$out/clean_out.log"; then ok "equals tirefm_ecu --virtual ($(wc -l < "$out/ecu.log") frames)"
     else bad "differs from tirefm_ecu --virtual"; fi
+    # tirefm_ecu's estimator options: the same choice gives the same frames as tirefm_replay's
+    ecu=$bin/tirefm_ecu
+    "$ecu" --virtual --input "$out/clean.log" --model dugoff --combine ellipse --log "$out/ecu_de.log" 2> "$out/ecu_de.err"; rc=$?
+    if [ $rc -eq 0 ] && cmp -s "$out/ecu_de.log" "$out/ecu.log" &&
+       grep -q "^tirefm_ecu: virtual time on vbus:tirefm, 1 ms cycle, .*, estimator model dugoff (ellipse combined slip)$" "$out/ecu_de.err"
+    then ok "tirefm_ecu --model dugoff --combine ellipse = the default (startup line names them)"
+    else bad "tirefm_ecu explicit defaults (rc=$rc): $(cat "$out/ecu_de.err")"; fi
+    for est in "--combine native" "--model gim" "--model table" "--model gim --combine native"; do
+        tag=$(echo "$est" | tr -d ' -')
+        "$ecu" --virtual --input "$out/clean.log" $est --log "$out/ecu_$tag.log" --quiet 2>/dev/null; rc1=$?
+        "$ecu" --virtual --input "$out/clean.log" $est --log "$out/ecu_${tag}_2.log" --quiet 2>/dev/null; rc2=$?
+        "$replay" "$out/clean.log" $est --out "$out/clean_$tag.log" --out-iface vbus --quiet 2>/dev/null
+        if [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && cmp -s "$out/ecu_$tag.log" "$out/ecu_${tag}_2.log" &&
+           cmp -s "$out/ecu_$tag.log" "$out/clean_$tag.log" && ! cmp -s "$out/ecu_$tag.log" "$out/ecu.log"
+        then ok "tirefm_ecu $est: two runs identical, = tirefm_replay $est, differs from the default"
+        else bad "tirefm_ecu $est (rc=$rc1/$rc2)"; fi
+    done
+    usage_check "tirefm_ecu --model pacejka" 'tirefm_ecu: --model: `pacejka` is not dugoff, gim or table' "$ecu" --virtual --input "$out/clean.log" --model pacejka
+    usage_check "tirefm_ecu --combine elipse" 'tirefm_ecu: --combine: `elipse` is not ellipse or native' "$ecu" --virtual --input "$out/clean.log" --combine elipse
+    usage_check "tirefm_ecu --combine" 'tirefm_ecu: --combine needs a value (see --help)' "$ecu" --virtual --input "$out/clean.log" --combine
+    if "$ecu" --help | grep -q -- "--model M  *estimator model: dugoff (default), gim or table" &&
+       "$ecu" --help | grep -q -- "--combine C  *combined slip of the estimator: ellipse (default"
+    then ok "tirefm_ecu --help documents --model and --combine"; else bad "tirefm_ecu --help lacks --model / --combine"; fi
+    "$ecu" --virtual --cycles 5 --tables "$out/nocurve.blob" --model table > /dev/null 2> "$out/ecu_nc.err"; rc=$?
+    if [ $rc -eq 4 ] && grep -qF "tirefm_ecu: $nocurve_msg" "$out/ecu_nc.err" && grep -qF -- "$nocurve_hint" "$out/ecu_nc.err"
+    then ok "tirefm_ecu --model table on a blob without curve tables: exit 4, says so"
+    else bad "tirefm_ecu --model table, no curves (rc=$rc): $(cat "$out/ecu_nc.err")"; fi
 else
     echo "  skip tirefm_ecu cross-check (not built)"; skip=$((skip + 1))
 fi
