@@ -15,36 +15,35 @@ static const char *const k_combines[] = {"ellipse", "native"};
 
 #define COUNT(a) (sizeof (a) / sizeof (a)[0])
 
-static int lookup(const char *name, const char *const *names, size_t n)
+/* names[i] for `name`, or -1 with "OPTION: `NAME` is not VALUES" in err */
+static int lookup(const char *name, const char *const *names, size_t n, const char *option, const char *values,
+                  char *err, size_t err_size)
 {
     for (size_t i = 0u; name != NULL && i < n; i++) {
         if (strcmp(name, names[i]) == 0) {
             return (int)i;
         }
     }
+    snprintf(err, err_size, "%s: `%s` is not %s", option, name != NULL ? name : "", values);
     return -1;
 }
 
 int hs_est_parse_model(const char *name, int *model, char *err, size_t err_size)
 {
-    const int m = lookup(name, k_models, COUNT(k_models));
-    if (m < 0) {
-        snprintf(err, err_size, "--model: `%s` is not dugoff, gim or table", name != NULL ? name : "");
-        return -1;
+    const int m = lookup(name, k_models, COUNT(k_models), "--model", "dugoff, gim or table", err, err_size);
+    if (m >= 0) {
+        *model = m;
     }
-    *model = m;
-    return 0;
+    return (m >= 0) ? 0 : -1;
 }
 
 int hs_est_parse_combine(const char *name, int *combine, char *err, size_t err_size)
 {
-    const int c = lookup(name, k_combines, COUNT(k_combines));
-    if (c < 0) {
-        snprintf(err, err_size, "--combine: `%s` is not ellipse or native", name != NULL ? name : "");
-        return -1;
+    const int c = lookup(name, k_combines, COUNT(k_combines), "--combine", "ellipse or native", err, err_size);
+    if (c >= 0) {
+        *combine = c;
     }
-    *combine = c;
-    return 0;
+    return (c >= 0) ? 0 : -1;
 }
 
 const char *hs_est_model_name(uint32_t model)

@@ -89,17 +89,22 @@ if [ $rc -eq 0 ] && grep -q "output matches" "$out/err_est.txt" &&
    grep -q "^tirefm_replay: virtual time, calibration built-in, estimator model dugoff (ellipse combined slip)$" "$out/err_est.txt"
 then ok "--model dugoff --combine ellipse reproduces the golden bit for bit (startup line names them)"
 else bad "--model dugoff --combine ellipse (rc=$rc): $(grep -v '^replay: .*golden_in.log:' "$out/err_est.txt")"; fi
-for est in "--combine native" "--model gim" "--model table" "--model gim --combine native"; do
-    tag=$(echo "$est" | tr -d ' -')
-    "$replay" "$here/golden_in.log" $est --out "$out/est_${tag}_1.log" 2> "$out/err_$tag.txt"; rc1=$?
-    "$replay" "$here/golden_in.log" $est --out "$out/est_${tag}_2.log" --quiet 2>/dev/null; rc2=$?
+EST_CHOICES=("--combine native" "--model gim" "--model table" "--model gim --combine native")
+est_tag() { echo "$1" | tr -d ' -'; }
+run_twice() { # OUT-OPTION PREFIX command...: run it twice with OUT-OPTION PREFIX_1.log / PREFIX_2.log
+    # (stderr of the first run: PREFIX.err); true if both exit 0 with the same non-empty output
+    local opt=$1 prefix=$2; shift 2
+    "$@" "$opt" "${prefix}_1.log" 2> "$prefix.err" && "$@" "$opt" "${prefix}_2.log" 2> /dev/null &&
+        [ -s "${prefix}_1.log" ] && cmp -s "${prefix}_1.log" "${prefix}_2.log"
+}
+for est in "${EST_CHOICES[@]}"; do
+    tag=$(est_tag "$est")
     m=$(echo " $est" | sed -n 's/.*--model \([a-z]*\).*/\1/p'); m=${m:-dugoff}
     c=$(echo " $est" | sed -n 's/.*--combine \([a-z]*\).*/\1/p'); c=${c:-ellipse}
-    if [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ -s "$out/est_${tag}_1.log" ] && cmp -s "$out/est_${tag}_1.log" "$out/est_${tag}_2.log" &&
-       ! cmp -s "$out/est_${tag}_1.log" "$here/golden_out.log" &&
-       grep -q "estimator model $m ($c combined slip)$" "$out/err_$tag.txt"
+    if run_twice --out "$out/est_$tag" "$replay" "$here/golden_in.log" $est &&
+       ! cmp -s "$out/est_${tag}_1.log" "$here/golden_out.log" && grep -q "estimator model $m ($c combined slip)$" "$out/est_$tag.err"
     then ok "$est: $(wc -l < "$out/est_${tag}_1.log") frames, two runs identical, differ from the golden ($(cmp "$out/est_${tag}_1.log" "$here/golden_out.log" | sed 's/.*, //'))"
-    else bad "$est (rc=$rc1/$rc2): deterministic and different from the golden?"; fi
+    else bad "$est: deterministic and different from the golden? $(tail -2 "$out/est_$tag.err")"; fi
 done
 if ! cmp -s "$out/est_combinenative_1.log" "$out/est_modelgim_1.log" && ! cmp -s "$out/est_modelgim_1.log" "$out/est_modeltable_1.log" &&
    ! cmp -s "$out/est_combinenative_1.log" "$out/est_modelgimcombinenative_1.log"
@@ -163,15 +168,13 @@ if [ -x "$bin/tirefm_ecu" ]; then
        grep -q "^tirefm_ecu: virtual time on vbus:tirefm, 1 ms cycle, .*, estimator model dugoff (ellipse combined slip)$" "$out/ecu_de.err"
     then ok "tirefm_ecu --model dugoff --combine ellipse = the default (startup line names them)"
     else bad "tirefm_ecu explicit defaults (rc=$rc): $(cat "$out/ecu_de.err")"; fi
-    for est in "--combine native" "--model gim" "--model table" "--model gim --combine native"; do
-        tag=$(echo "$est" | tr -d ' -')
-        "$ecu" --virtual --input "$out/clean.log" $est --log "$out/ecu_$tag.log" --quiet 2>/dev/null; rc1=$?
-        "$ecu" --virtual --input "$out/clean.log" $est --log "$out/ecu_${tag}_2.log" --quiet 2>/dev/null; rc2=$?
+    for est in "${EST_CHOICES[@]}"; do
+        tag=$(est_tag "$est")
         "$replay" "$out/clean.log" $est --out "$out/clean_$tag.log" --out-iface vbus --quiet 2>/dev/null
-        if [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && cmp -s "$out/ecu_$tag.log" "$out/ecu_${tag}_2.log" &&
-           cmp -s "$out/ecu_$tag.log" "$out/clean_$tag.log" && ! cmp -s "$out/ecu_$tag.log" "$out/ecu.log"
+        if run_twice --log "$out/ecu_$tag" "$ecu" --virtual --input "$out/clean.log" $est --quiet &&
+           cmp -s "$out/ecu_${tag}_1.log" "$out/clean_$tag.log" && ! cmp -s "$out/ecu_${tag}_1.log" "$out/ecu.log"
         then ok "tirefm_ecu $est: two runs identical, = tirefm_replay $est, differs from the default"
-        else bad "tirefm_ecu $est (rc=$rc1/$rc2)"; fi
+        else bad "tirefm_ecu $est: $(tail -2 "$out/ecu_$tag.err")"; fi
     done
     usage_check "tirefm_ecu --model pacejka" 'tirefm_ecu: --model: `pacejka` is not dugoff, gim or table' "$ecu" --virtual --input "$out/clean.log" --model pacejka
     usage_check "tirefm_ecu --combine elipse" 'tirefm_ecu: --combine: `elipse` is not ellipse or native' "$ecu" --virtual --input "$out/clean.log" --combine elipse
