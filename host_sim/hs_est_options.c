@@ -1,0 +1,72 @@
+/**
+ * @file hs_est_options.c
+ * @brief Command-line names of the estimator configuration; see hs_est_options.h.
+ */
+#include "hs_est_options.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "tfm_tables.h"
+
+/* index = tfm_est_model_t / tfm_est_combine_t */
+static const char *const k_models[] = {"dugoff", "gim", "table"};
+static const char *const k_combines[] = {"ellipse", "native"};
+
+#define COUNT(a) (sizeof (a) / sizeof (a)[0])
+
+/* names[i] for `name`, or -1 with "OPTION: `NAME` is not VALUES" in err */
+static int lookup(const char *name, const char *const *names, size_t n, const char *option, const char *values,
+                  char *err, size_t err_size)
+{
+    for (size_t i = 0u; name != NULL && i < n; i++) {
+        if (strcmp(name, names[i]) == 0) {
+            return (int)i;
+        }
+    }
+    snprintf(err, err_size, "%s: `%s` is not %s", option, name != NULL ? name : "", values);
+    return -1;
+}
+
+int hs_est_parse_model(const char *name, int *model, char *err, size_t err_size)
+{
+    const int m = lookup(name, k_models, COUNT(k_models), "--model", "dugoff, gim or table", err, err_size);
+    if (m >= 0) {
+        *model = m;
+    }
+    return (m >= 0) ? 0 : -1;
+}
+
+int hs_est_parse_combine(const char *name, int *combine, char *err, size_t err_size)
+{
+    const int c = lookup(name, k_combines, COUNT(k_combines), "--combine", "ellipse or native", err, err_size);
+    if (c >= 0) {
+        *combine = c;
+    }
+    return (c >= 0) ? 0 : -1;
+}
+
+const char *hs_est_model_name(uint32_t model)
+{
+    return model < COUNT(k_models) ? k_models[model] : "unknown";
+}
+
+const char *hs_est_combine_name(uint32_t combine)
+{
+    return combine < COUNT(k_combines) ? k_combines[combine] : "unknown";
+}
+
+const char *hs_est_combine_in_use(uint32_t model, uint32_t combine)
+{
+    return hs_est_combine_name(model == (uint32_t)TFM_EST_MODEL_TABLE ? (uint32_t)TFM_EST_COMBINE_ELLIPSE : combine);
+}
+
+const char *hs_est_refusal_hint(uint32_t model, tfm_est_status_t status, uint32_t table_id)
+{
+    const int curve = table_id >= (uint32_t)TFM_TABLE_SET_CURVE_FIRST && table_id <= (uint32_t)TFM_TABLE_SET_CURVE_LAST;
+    if (model == (uint32_t)TFM_EST_MODEL_TABLE && status == TFM_EST_ERR_MISSING_TABLE && curve) {
+        return "; --model table needs the mu-slip curve tables MUX_BRAKE_CURVE, MUX_DRIVE_CURVE, MUY_CURVE and "
+               "TRAIL_CURVE (lut_gen tables writes them)";
+    }
+    return "";
+}
