@@ -14,6 +14,7 @@
 
 #include "tfm_blob.h"
 #include "tfm_estimator.h"
+#include "hs_est_options.h"
 
 #define N_IN 8
 
@@ -153,26 +154,20 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--tables") == 0 && v != NULL) {
             tables = v;
             i++;
-        } else if (strcmp(a, "--model") == 0 && v != NULL) {
-            if (strcmp(v, "dugoff") == 0) {
-                cfg.model = TFM_EST_MODEL_DUGOFF;
-            } else if (strcmp(v, "gim") == 0) {
-                cfg.model = TFM_EST_MODEL_GIM;
-            } else if (strcmp(v, "table") == 0) {
-                cfg.model = TFM_EST_MODEL_TABLE;
-            } else {
-                fprintf(stderr, "tirefm_eval: --model: unknown model '%s' (dugoff, gim, table)\n", v);
+        } else if ((strcmp(a, "--model") == 0 || strcmp(a, "--combine") == 0) && v != NULL) {
+            /* the same names and messages as tirefm_sim / tirefm_replay / tirefm_ecu */
+            char err[128];
+            int value = 0;
+            int rc = (strcmp(a, "--model") == 0) ? hs_est_parse_model(v, &value, err, sizeof err)
+                                                 : hs_est_parse_combine(v, &value, err, sizeof err);
+            if (rc != 0) {
+                fprintf(stderr, "tirefm_eval: %s\n", err);
                 return 2;
             }
-            i++;
-        } else if (strcmp(a, "--combine") == 0 && v != NULL) {
-            if (strcmp(v, "ellipse") == 0) {
-                cfg.combine = TFM_EST_COMBINE_ELLIPSE;
-            } else if (strcmp(v, "native") == 0) {
-                cfg.combine = TFM_EST_COMBINE_NATIVE;
+            if (strcmp(a, "--model") == 0) {
+                cfg.model = (uint32_t)value;
             } else {
-                fprintf(stderr, "tirefm_eval: --combine: unknown mode '%s' (ellipse, native)\n", v);
-                return 2;
+                cfg.combine = (uint32_t)value;
             }
             i++;
         } else if (strcmp(a, "--relax") == 0) {
