@@ -1,10 +1,11 @@
 /**
  * @file tfm_interp_prelookup.h
  * @brief The body of tfm_prelookup (tfm_interp.h) as a static inline
- *        function, for callers on the 1 kHz path that want it inlined
- *        (core/tfm_estimator.c); tfm_interp.c defines tfm_prelookup with it,
- *        so both give the same result for every input.  Contract, cost and
- *        exactness: tfm_interp.h / tfm_interp.c.
+ *        function that writes its result through a pointer, for the
+ *        estimator's step (core/tfm_estimator.c, three axes per wheel; the
+ *        compiler may keep it a local function); tfm_interp.c defines
+ *        tfm_prelookup with it, so both give the same result for every
+ *        input.  Contract, cost and exactness: tfm_interp.h / tfm_interp.c.
  *
  * Implements no published equation (breakpoint search, as Simulink's
  * "Prelookup" block).
@@ -18,7 +19,6 @@
 /* ---- branch-free helpers (ternaries that compile to IT blocks on Thumb-2;
  *      checked in the disassembly of the m4 build) -------------------------- */
 
-/** all ones if cond != 0 (cond is 0 or 1) */
 static inline uint32_t tfm_ip_min_u32(uint32_t a, uint32_t b)
 {
     return (a < b) ? a : b;
