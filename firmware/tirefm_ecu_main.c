@@ -218,9 +218,7 @@ static int parse_args(int argc, char **argv, options_t *o)
         } else if (strcmp(a, "--model") == 0 || strcmp(a, "--combine") == 0) {
             NEED_VALUE();
             char msg[160];
-            const int rc = (a[2] == 'm') ? hs_est_parse_model(v, &o->model, msg, sizeof msg)
-                                         : hs_est_parse_combine(v, &o->combine, msg, sizeof msg);
-            if (rc != 0) {
+            if (hs_est_parse_option(a, v, &o->model, &o->combine, msg, sizeof msg) != 0) {
                 fprintf(stderr, "tirefm_ecu: %s\n", msg);
                 return -1;
             }

@@ -46,6 +46,13 @@ int hs_est_parse_combine(const char *name, int *combine, char *err, size_t err_s
     return (c >= 0) ? 0 : -1;
 }
 
+int hs_est_parse_option(const char *option, const char *value, int *model, int *combine,
+                        char *err, size_t err_size)
+{
+    return (strcmp(option, "--model") == 0) ? hs_est_parse_model(value, model, err, err_size)
+                                             : hs_est_parse_combine(value, combine, err, err_size);
+}
+
 const char *hs_est_model_name(uint32_t model)
 {
     return model < COUNT(k_models) ? k_models[model] : "unknown";

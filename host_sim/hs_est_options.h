@@ -31,6 +31,12 @@ int hs_est_parse_model(const char *name, int *model, char *err, size_t err_size)
  *  Returns 0, or -1 with "--combine: `NAME` is not ellipse or native" in err. */
 int hs_est_parse_combine(const char *name, int *combine, char *err, size_t err_size);
 
+/** The value of the option "--model" (into *model) or "--combine" (into
+ *  *combine; any other option name is taken as "--combine"): the one call the
+ *  programs' argument loops make.  Returns 0, or -1 with the message above. */
+int hs_est_parse_option(const char *option, const char *value, int *model, int *combine,
+                        char *err, size_t err_size);
+
 /** "dugoff", "gim", "table" (any other value: "unknown"). */
 const char *hs_est_model_name(uint32_t model);
 

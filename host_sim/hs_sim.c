@@ -298,8 +298,8 @@ int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
                 res->fx_max_pct_wheel[w] = 100.0 * res->fx_max_n[w] / mufz;
                 res->fy_rms_pct_wheel[w] = 100.0 * res->fy_rms_n[w] / mufz;
                 res->fy_max_pct_wheel[w] = 100.0 * res->fy_max_n[w] / mufz;
-                res->fx_rms_pct_mufz = fmax(res->fx_rms_pct_mufz, 100.0 * res->fx_rms_n[w] / mufz);
-                res->fy_rms_pct_mufz = fmax(res->fy_rms_pct_mufz, 100.0 * res->fy_rms_n[w] / mufz);
+                res->fx_rms_pct_mufz = fmax(res->fx_rms_pct_mufz, res->fx_rms_pct_wheel[w]);
+                res->fy_rms_pct_mufz = fmax(res->fy_rms_pct_mufz, res->fy_rms_pct_wheel[w]);
                 if (al_n[w] > 0) {
                     res->fx_rms_aligned_pct_mufz = fmax(res->fx_rms_aligned_pct_mufz,
                                                         100.0 * sqrt(fx_sq_al[w] / (double)al_n[w]) / mufz);

@@ -170,19 +170,15 @@ int main(int argc, char **argv)
             tables = v;
         } else if (strcmp(a, "--model") == 0 || strcmp(a, "--combine") == 0) {
             char msg[160];
-            int value = 0;
-            const int rc = (a[2] == 'm') ? hs_est_parse_model(v, &value, msg, sizeof msg)
-                                         : hs_est_parse_combine(v, &value, msg, sizeof msg);
-            if (rc != 0) {
+            int model = (int)cfg.app.estimator.model;
+            int combine = (int)cfg.app.estimator.combine;
+            if (hs_est_parse_option(a, v, &model, &combine, msg, sizeof msg) != 0) {
                 fprintf(stderr, "tirefm_replay: %s\n", msg);
                 return EXIT_USAGE;
             }
             estimator_given = 1;
-            if (a[2] == 'm') {
-                cfg.app.estimator.model = (uint32_t)value;
-            } else {
-                cfg.app.estimator.combine = (uint32_t)value;
-            }
+            cfg.app.estimator.model = (uint32_t)model;
+            cfg.app.estimator.combine = (uint32_t)combine;
         } else if (strcmp(a, "--skip-bad") == 0) {
             cfg.skip_bad = 1;
         } else if (strcmp(a, "--absolute") == 0) {

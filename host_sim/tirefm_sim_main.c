@@ -175,16 +175,6 @@ static hs_sim_options_t run_options(const options_t *o, hs_truth_t *truth, hs_ec
     return opt;
 }
 
-static const char *model_name(int m)
-{
-    return hs_est_model_name((uint32_t)m);
-}
-
-static const char *combine_name(int c)
-{
-    return hs_est_combine_name((uint32_t)c);
-}
-
 /* ", \"KEY\": [a, b, c, d]" */
 static void json_wheels(FILE *f, const char *key, const double v[HS_WHEELS])
 {
@@ -213,15 +203,9 @@ int main(int argc, char **argv)
                 fprintf(stderr, "tirefm_sim: --pressure: `%s` is not a pressure in 50..600 kPa\n", argv[i]);
                 return 2;
             }
-        } else if (strcmp(a, "--model") == 0 && i + 1 < argc) {
+        } else if ((strcmp(a, "--model") == 0 || strcmp(a, "--combine") == 0) && i + 1 < argc) {
             char msg[160];
-            if (hs_est_parse_model(argv[++i], &o.model, msg, sizeof msg) != 0) {
-                fprintf(stderr, "tirefm_sim: %s\n", msg);
-                return 2;
-            }
-        } else if (strcmp(a, "--combine") == 0 && i + 1 < argc) {
-            char msg[160];
-            if (hs_est_parse_combine(argv[++i], &o.combine, msg, sizeof msg) != 0) {
+            if (hs_est_parse_option(a, argv[++i], &o.model, &o.combine, msg, sizeof msg) != 0) {
                 fprintf(stderr, "tirefm_sim: %s\n", msg);
                 return 2;
             }
@@ -289,14 +273,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "tirefm_sim: cannot write %s: %s\n", path, strerror(errno));
         return 2;
     }
-    fprintf(json, "{\"model\": \"%s\", \"combine\": \"%s\", \"tire\": \"%s\", \"scenarios\": [", model_name(o.model),
-            combine_name(o.combine), o.tire);
+    fprintf(json, "{\"model\": \"%s\", \"combine\": \"%s\", \"tire\": \"%s\", \"scenarios\": [", hs_est_model_name((uint32_t)o.model),
+            hs_est_combine_name((uint32_t)o.combine), o.tire);
 
     if (o.iface != NULL) {
         printf("tirefm_sim: truth tire %s at %.0f kPa, ECU in the loop on %s (real time)\n\n", o.tire, o.pressure_kpa, o.iface);
     } else {
         printf("tirefm_sim: truth tire %s at %.0f kPa, estimator model %s (%s combined slip), ECU in the loop over CAN (virtual bus, virtual time)\n\n",
-               o.tire, o.pressure_kpa, model_name(o.model), combine_name(o.combine));
+               o.tire, o.pressure_kpa, hs_est_model_name((uint32_t)o.model), hs_est_combine_name((uint32_t)o.combine));
     }
     printf("%-20s %8s %7s %8s %8s %6s %6s %6s %6s %7s %7s %7s %6s %5s\n", "scenario", "stop_m", "stop_s",
            "locked_m", "mu_g_m", "vs_mug", "slip", "peak", "lock_s", "Fx_rms%", "Fx_al%", "Fy_rms%", "yaw", "ok");
@@ -415,7 +399,7 @@ int main(int argc, char **argv)
                 const hs_sim_options_t opt = run_options(&o, &truth, &ecu);
                 hs_sim_result_t r;
                 if (hs_sim_run(&sc, &veh, &opt, &r) == 0) {
-                    printf("%-8s %8.1f %8.1f %8.1f %8.1f\n", model_name(m), r.fx_rms_pct_mufz,
+                    printf("%-8s %8.1f %8.1f %8.1f %8.1f\n", hs_est_model_name((uint32_t)m), r.fx_rms_pct_mufz,
                            r.fx_rms_aligned_pct_mufz, r.fy_rms_pct_mufz, r.fy_rms_aligned_pct_mufz);
                 }
             }

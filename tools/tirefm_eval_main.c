@@ -157,18 +157,14 @@ int main(int argc, char **argv)
         } else if ((strcmp(a, "--model") == 0 || strcmp(a, "--combine") == 0) && v != NULL) {
             /* the same names and messages as tirefm_sim / tirefm_replay / tirefm_ecu */
             char err[128];
-            int value = 0;
-            int rc = (strcmp(a, "--model") == 0) ? hs_est_parse_model(v, &value, err, sizeof err)
-                                                 : hs_est_parse_combine(v, &value, err, sizeof err);
-            if (rc != 0) {
+            int model = (int)cfg.model;
+            int combine = (int)cfg.combine;
+            if (hs_est_parse_option(a, v, &model, &combine, err, sizeof err) != 0) {
                 fprintf(stderr, "tirefm_eval: %s\n", err);
                 return 2;
             }
-            if (strcmp(a, "--model") == 0) {
-                cfg.model = (uint32_t)value;
-            } else {
-                cfg.combine = (uint32_t)value;
-            }
+            cfg.model = (uint32_t)model;
+            cfg.combine = (uint32_t)combine;
             i++;
         } else if (strcmp(a, "--relax") == 0) {
             cfg.relaxation = 1u;
