@@ -107,13 +107,13 @@ static inline int32_t est_mul_b(int32_t a, int32_t b, uint32_t k)
 {
     /* = (int32_t)est_rsh64(a b, k) for k <= 32: the low 32 bits of
      * floor((a b + 2^(k-1)) / 2^k) do not depend on the bias (a multiple
-     * of 2^32 after the shift), so one SMLAL-friendly unsigned form */
+     * of 2^32 after the shift), so one SMLAL-friendly unsigned form; the
+     * low word of u >> k is one SHR on x86-64 and LSR + ORR on Cortex-M4
+     * (every caller's k is a constant; a 32-bit-halves form of the same
+     * shift cost x86-64 five more instructions per product) */
     int64_t p = (int64_t)a * (int64_t)b;
     uint64_t u = (uint64_t)p + (((uint64_t)1 << k) >> 1);
-    uint32_t lo = (uint32_t)u;
-    uint32_t hi = (uint32_t)(u >> 32);
-    /* the low word of u >> k, from 32-bit halves (k in 1..31; k = 32: hi) */
-    uint32_t r = (k >= 32u) ? hi : ((lo >> (k & 31u)) | ((hi << 1) << (31u - (k & 31u))));
+    uint32_t r = (uint32_t)(u >> k);
     return (int32_t)r;
 }
 /** est_mul without the saturation (same rounding, half away from zero):

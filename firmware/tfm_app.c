@@ -30,7 +30,9 @@ enum { OUT_VALID = 2u, OUT_DEGRADED = 3u, OUT_SAFE_VALUE = 4u };
 #define QUAL_USABLE_MIN 2u
 
 /* ---- input scale factors: DBC raw LSB -> the estimator's Q formats ---------
- * Each is (DBC factor) x 2^frac, as a Q16.16 multiplier for tfm_mul_q(raw, k, 16). */
+ * Each is (DBC factor) x 2^frac, as a Q16.16 multiplier for tfm_mul_q16(raw, k)
+ * (= tfm_mul_q(raw, k, 16): the same rounding and saturation, at about a
+ * quarter of the general shift's cost on Cortex-M4). */
 #define K_OMEGA_Q16      42949673  /* 0.01 rad/s   -> Q16.16: 655.36 in Q16.16 */
 #define K_SPEED_Q16      42949673  /* 0.01 m/s     -> Q16.16 */
 #define K_YAW_Q16        429497    /* 0.0001 rad/s -> Q16.16: 6.5536 in Q16.16 */
@@ -160,7 +162,7 @@ TFM_APP_NOINLINE static void map_inputs(tfm_app_t *app)
         const uint32_t qual[TFM_EST_WHEELS] = {f.qual_fl, f.qual_fr, r.qual_rl, r.qual_rr};
         const uint32_t ok[TFM_EST_WHEELS] = {ok_f, ok_f, ok_r, ok_r};
         for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
-            in->wheel[w].omega_q16 = tfm_mul_q((int32_t)omega_raw[w], K_OMEGA_Q16, 16u);
+            in->wheel[w].omega_q16 = tfm_mul_q16((int32_t)omega_raw[w], K_OMEGA_Q16);
             wheel_valid[w] |= (uint32_t)TFM_IN_OMEGA & mask_if(ok[w] & (uint32_t)(qual[w] >= QUAL_USABLE_MIN));
         }
     }
@@ -174,10 +176,10 @@ TFM_APP_NOINLINE static void map_inputs(tfm_app_t *app)
         }
         const uint32_t motion_ok = ok & (uint32_t)(m.qual_motion >= QUAL_USABLE_MIN);
         const uint32_t steer_ok = ok & (uint32_t)(m.qual_steer >= QUAL_USABLE_MIN);
-        in->vehicle_vx_q16 = tfm_mul_q((int32_t)m.vehicle_speed, K_SPEED_Q16, 16u);
-        in->yaw_rate_q16 = tfm_mul_q((int32_t)m.yaw_rate, K_YAW_Q16, 16u);
+        in->vehicle_vx_q16 = tfm_mul_q16((int32_t)m.vehicle_speed, K_SPEED_Q16);
+        in->yaw_rate_q16 = tfm_mul_q16((int32_t)m.yaw_rate, K_YAW_Q16);
         in->vehicle_valid = ((uint32_t)TFM_IN_VEH_VX | (uint32_t)TFM_IN_YAW_RATE) & mask_if(motion_ok);
-        const int32_t steer_q16 = tfm_mul_q((int32_t)m.steer_angle, K_STEER_Q16, 16u);
+        const int32_t steer_q16 = tfm_mul_q16((int32_t)m.steer_angle, K_STEER_Q16);
         for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
             const uint32_t front = (uint32_t)(w < 2u);
             in->wheel[w].steer_q16 = (int32_t)((uint32_t)steer_q16 & mask_if(front));
@@ -194,7 +196,7 @@ TFM_APP_NOINLINE static void map_inputs(tfm_app_t *app)
             (void)tfm_can_accel_unpack(&a, payload, sizeof payload);
         }
         const uint32_t vy_ok = ok & (uint32_t)(a.qual_vy >= QUAL_USABLE_MIN);
-        in->vehicle_vy_q16 = tfm_mul_q((int32_t)a.lat_speed, K_VY_Q16, 16u);
+        in->vehicle_vy_q16 = tfm_mul_q16((int32_t)a.lat_speed, K_VY_Q16);
         in->vehicle_valid |= (uint32_t)TFM_IN_VEH_VY & mask_if(vy_ok);
     }
     /* wheel loads */
@@ -223,7 +225,7 @@ TFM_APP_NOINLINE static void map_inputs(tfm_app_t *app)
         const uint16_t p_raw[TFM_EST_WHEELS] = {t.pressure_fl, t.pressure_fr, t.pressure_rl, t.pressure_rr};
         const uint32_t mu_ok = ok & (uint32_t)(t.qual_mu >= QUAL_USABLE_MIN);
         const uint32_t p_ok = ok & (uint32_t)(t.qual_pressure >= QUAL_USABLE_MIN);
-        const int32_t mu_q16 = tfm_mul_q((int32_t)t.mu_road, K_MU_Q16, 16u);
+        const int32_t mu_q16 = tfm_mul_q16((int32_t)t.mu_road, K_MU_Q16);
 
         /* per-wheel road friction (TFM_RoadMuWheels, optional): wheel w uses
          * its own Mu<w> when the message is OK / HOLD and QualMu<w> is Valid
@@ -242,7 +244,7 @@ TFM_APP_NOINLINE static void map_inputs(tfm_app_t *app)
         for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
             const uint32_t own = ok_w & (uint32_t)(muw_qual[w] >= QUAL_USABLE_MIN);
             const uint32_t own_mask = mask_if(own);
-            const int32_t muw_q16 = tfm_mul_q((int32_t)muw_raw[w], K_MU_WHEEL_Q16, 16u); /* <= 1000 -> 2.0 */
+            const int32_t muw_q16 = tfm_mul_q16((int32_t)muw_raw[w], K_MU_WHEEL_Q16); /* <= 1000 -> 2.0 */
             in->wheel[w].mu_road_q16 = (int32_t)(((uint32_t)muw_q16 & own_mask) | ((uint32_t)mu_q16 & ~own_mask));
             in->wheel[w].pressure_q16 = (int32_t)p_raw[w] * K_PRESSURE_Q16; /* <= 1000 x 32768 */
             wheel_valid[w] |= ((uint32_t)TFM_IN_MU_ROAD & mask_if(own | mu_ok)) |
@@ -275,7 +277,10 @@ static void put_raw(uint8_t *data, const tfm_can_signal_t *sig, int64_t raw)
  *  encoding (x 10^phys_exp, clamped to the DBC range, rounded to nearest). */
 static void put_fixed(uint8_t *data, const tfm_can_signal_t *sig, int32_t x, uint32_t frac_bits)
 {
-    const int32_t phys = tfm_mul_q(x, POW10[sig->phys_exp], frac_bits);
+    /* round(x 10^e / 2^frac) = round(x (10^e 2^(16 - frac)) / 2^16) for
+     * frac <= 16 (the same integer product, rounded at the same bit): one
+     * tfm_mul_q16 (10^e 2^4 <= 1.6e7 fits int32) instead of the general shift */
+    const int32_t phys = tfm_mul_q16(x, POW10[sig->phys_exp] * (int32_t)(1u << (16u - frac_bits)));
     tfm_can_signal_put(data, sig, tfm_can_signal_encode(sig, (int64_t)phys));
 }
 
