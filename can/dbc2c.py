@@ -244,6 +244,34 @@ def phys_unit(s):
     return '10^-%d %s' % (s['exp'], unit)
 
 
+def c_s32(v):
+    """An int32 constant as C source (INT32_MIN has no literal)."""
+    assert -2**31 <= v < 2**31
+    return '(-2147483647 - 1)' if v == -2**31 else '%d' % v
+
+
+def encode_fn(s, fn, pt, p, si):
+    """<sig>_encode: tfm_can_signal_encode's steps with the signal's constants
+    (clamp, offset, rounded division, raw clamp), so the compiler folds them
+    (a division by a constant is a multiply); the same value for every phys
+    (tests/can/test_tfm_can_msgs_all.c compares the two).  Signals with a
+    64-bit physical value keep the descriptor call."""
+    if s['phys64']:
+        return '%s %s_encode(%s phys)\n{\n    return (%s)tfm_can_signal_encode(&%s_signals[%d], (int64_t)phys);\n}\n\n' % (
+            s['ctype'], fn, pt, s['ctype'], p, si)
+    lo, hi = s['pmin'] - s['onum'], s['pmax'] - s['onum']
+    assert -2**31 <= lo and hi < 2**31, (s['name'], 'phys - offset outside int32')
+    d = 'p' if s['onum'] == 0 else ('p - %s' % c_s32(s['onum']) if s['onum'] > 0 else 'p + %d' % -s['onum'])
+    q = d if s['fnum'] == 1 else 'tfm_can_div_round_s32(%s, %d)' % (d, s['fnum'])
+    return ('%s %s_encode(int32_t phys)\n{\n'
+            '    /* tfm_can_signal_encode(&%s_signals[%d], phys) with its constants */\n'
+            '    const int32_t p = tfm_can_clamp_s32(phys, %s, %s);\n'
+            '    const int32_t raw = %s;\n'
+            '    return (%s)tfm_can_clamp_s32(raw, %s, %s);\n}\n\n') % (
+        s['ctype'], fn, p, si, c_s32(s['pmin']), c_s32(s['pmax']), q, s['ctype'],
+        c_s32(s['rmin']), c_s32(s['rmax']))
+
+
 def gen(msgs, dbc_name):
     h, c = [], []
     h.append('''/**
@@ -374,8 +402,7 @@ extern const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT];
         for si, s in enumerate(msg['signals']):
             pt = 'int64_t' if s['phys64'] else 'int32_t'
             fn = '%s_%s' % (p, s['field'])
-            c.append('%s %s_encode(%s phys)\n{\n    return (%s)tfm_can_signal_encode(&%s_signals[%d], (int64_t)phys);\n}\n\n' % (
-                s['ctype'], fn, pt, s['ctype'], p, si))
+            c.append(encode_fn(s, fn, pt, p, si))
             c.append('%s %s_decode(%s raw)\n{\n    return (%s)tfm_can_signal_decode(&%s_signals[%d], (int64_t)raw);\n}\n\n' % (
                 pt, fn, s['ctype'], pt, p, si))
             c.append('int %s_is_in_range(%s raw)\n{\n    return tfm_can_signal_in_range(&%s_signals[%d], (int64_t)raw);\n}\n\n' % (

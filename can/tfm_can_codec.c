@@ -204,28 +204,6 @@ int64_t tfm_can_signal_get(const uint8_t *data, const tfm_can_signal_t *sig)
     return signal_get(data, sig);
 }
 
-/* num / den rounded to nearest, ties away from zero, for den >= 2 and every
- * int32 num: exactly tfm_div_q(num, den, 0) (|num| <= 2^31, so the quotient
- * magnitude is <= 2^30 + 1 and never saturates), with one 32-bit UDIV instead
- * of the 64/32 digit division (the 32-bit '/' is allowed on the ECU; constant
- * instruction count). */
-static int32_t div_round_s32(int32_t num, int32_t den)
-{
-    const uint32_t sn = (uint32_t)num >> 31;             /* 1 if num < 0 */
-    const uint32_t mn = 0u - sn;
-    const uint32_t an = ((uint32_t)num ^ mn) - mn;       /* |num| <= 2^31 */
-    const uint32_t ad = (uint32_t)den;                   /* >= 2 */
-    const uint32_t q = an / ad;
-    const uint32_t r = an - (q * ad);
-    const uint32_t one = 1u;
-    const uint32_t zero = 0u;
-    const uint32_t rnd = (r >= (ad - r)) ? one : zero;   /* 2r >= den: half away from zero */
-    const uint32_t umag = q + rnd;                       /* <= 2^30 + 1 */
-    const int32_t mag = (int32_t)umag;
-    const int32_t sign = 1 - (2 * (int32_t)sn);          /* +1 or -1 */
-    return mag * sign;
-}
-
 int64_t tfm_can_signal_encode(const tfm_can_signal_t *sig, int64_t phys)
 {
     if (sig == NULL) {
@@ -240,7 +218,7 @@ int64_t tfm_can_signal_encode(const tfm_can_signal_t *sig, int64_t phys)
         raw = d;
     } else if (sig->factor_num > 1) {
         /* Generator guarantee: d fits int32 whenever factor_num != 1. */
-        raw = (int64_t)div_round_s32((int32_t)d, sig->factor_num);
+        raw = (int64_t)tfm_can_div_round_s32((int32_t)d, sig->factor_num);
     } else {
         raw = (int64_t)tfm_div_q((int32_t)d, sig->factor_num, 0u); /* outside the contract (factor_num > 0) */
     }

@@ -5,9 +5,12 @@
  * Every message of can/tirefm.dbc has a const descriptor (tfm_can_message_t)
  * listing its signals (tfm_can_signal_t) with exactly the DBC's start bit,
  * size, byte order, sign, factor, offset, min, max and unit. The generated
- * per-message code in tfm_can_msgs.h/.c (can/dbc2c.py) is thin wrappers over
- * the functions below; tests/can/test_tfm_can_dbc.c proves the descriptors
- * equal what the DBC says.
+ * per-message code in tfm_can_msgs.h/.c (can/dbc2c.py) is straight-line pack /
+ * unpack per message, per-signal encoders that are tfm_can_signal_encode's
+ * steps with the signal's constants (tests/can/test_tfm_can_msgs_all.c:
+ * the same value as the descriptor call for every input tried), and thin
+ * wrappers over the functions below for decode / range;
+ * tests/can/test_tfm_can_dbc.c proves the descriptors equal what the DBC says.
  *
  * Raw value
  *   The integer in the frame: bit_len bits, two's complement if is_signed.
@@ -141,6 +144,36 @@ int64_t tfm_can_signal_get(const uint8_t *data, const tfm_can_signal_t *sig);
 /** Physical (x 10^phys_exp) -> raw: clamp to [min_phys, max_phys], round to
  *  nearest (ties away from zero). Result always in [raw_min, raw_max]. */
 int64_t tfm_can_signal_encode(const tfm_can_signal_t *sig, int64_t phys);
+
+/** x clamped to [lo, hi] (lo <= hi). */
+static inline int32_t tfm_can_clamp_s32(int32_t x, int32_t lo, int32_t hi)
+{
+    const int32_t y = (x < lo) ? lo : x;
+    return (y > hi) ? hi : y;
+}
+
+/** num / den rounded to nearest, ties away from zero, for den >= 2 and every
+ *  int32 num: exactly tfm_div_q(num, den, 0) (|num| <= 2^31, so the quotient
+ *  magnitude is <= 2^30 + 1 and never saturates), with one 32-bit UDIV
+ *  instead of the 64/32 digit division (constant instruction count).  The
+ *  rounding step of tfm_can_signal_encode and of the generated per-signal
+ *  encoders (where den is a constant: a multiply). */
+static inline int32_t tfm_can_div_round_s32(int32_t num, int32_t den)
+{
+    const uint32_t sn = (uint32_t)num >> 31;             /* 1 if num < 0 */
+    const uint32_t mn = 0u - sn;
+    const uint32_t an = ((uint32_t)num ^ mn) - mn;       /* |num| <= 2^31 */
+    const uint32_t ad = (uint32_t)den;                   /* >= 2 */
+    const uint32_t q = an / ad;
+    const uint32_t r = an - (q * ad);
+    const uint32_t one = 1u;
+    const uint32_t zero = 0u;
+    const uint32_t rnd = (r >= (ad - r)) ? one : zero;   /* 2r >= den: half away from zero */
+    const uint32_t umag = q + rnd;                       /* <= 2^30 + 1 */
+    const int32_t mag = (int32_t)umag;
+    const int32_t sign = 1 - (2 * (int32_t)sn);          /* +1 or -1 */
+    return mag * sign;
+}
 
 /** Raw -> physical (x 10^phys_exp): raw * factor_num + offset_num, exact. */
 int64_t tfm_can_signal_decode(const tfm_can_signal_t *sig, int64_t raw);

@@ -81,7 +81,10 @@ int tfm_can_wheel_speed_front_init(tfm_can_wheel_speed_front_t *msg)
 
 uint8_t tfm_can_wheel_speed_front_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_wheel_speed_front_crc8_decode(uint8_t raw)
@@ -96,7 +99,10 @@ int tfm_can_wheel_speed_front_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_speed_front_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_wheel_speed_front_alive_counter_decode(uint8_t raw)
@@ -111,7 +117,10 @@ int tfm_can_wheel_speed_front_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_speed_front_qual_fl_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_wheel_speed_front_qual_fl_decode(uint8_t raw)
@@ -126,7 +135,10 @@ int tfm_can_wheel_speed_front_qual_fl_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_speed_front_qual_fr_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_wheel_speed_front_qual_fr_decode(uint8_t raw)
@@ -141,7 +153,10 @@ int tfm_can_wheel_speed_front_qual_fr_is_in_range(uint8_t raw)
 
 int16_t tfm_can_wheel_speed_front_omega_fl_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -300000, 300000);
+    const int32_t raw = tfm_can_div_round_s32(p, 10);
+    return (int16_t)tfm_can_clamp_s32(raw, -30000, 30000);
 }
 
 int32_t tfm_can_wheel_speed_front_omega_fl_decode(int16_t raw)
@@ -156,7 +171,10 @@ int tfm_can_wheel_speed_front_omega_fl_is_in_range(int16_t raw)
 
 int16_t tfm_can_wheel_speed_front_omega_fr_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_front_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -300000, 300000);
+    const int32_t raw = tfm_can_div_round_s32(p, 10);
+    return (int16_t)tfm_can_clamp_s32(raw, -30000, 30000);
 }
 
 int32_t tfm_can_wheel_speed_front_omega_fr_decode(int16_t raw)
@@ -247,7 +265,10 @@ int tfm_can_wheel_speed_rear_init(tfm_can_wheel_speed_rear_t *msg)
 
 uint8_t tfm_can_wheel_speed_rear_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_wheel_speed_rear_crc8_decode(uint8_t raw)
@@ -262,7 +283,10 @@ int tfm_can_wheel_speed_rear_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_speed_rear_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_wheel_speed_rear_alive_counter_decode(uint8_t raw)
@@ -277,7 +301,10 @@ int tfm_can_wheel_speed_rear_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_speed_rear_qual_rl_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_wheel_speed_rear_qual_rl_decode(uint8_t raw)
@@ -292,7 +319,10 @@ int tfm_can_wheel_speed_rear_qual_rl_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_speed_rear_qual_rr_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_wheel_speed_rear_qual_rr_decode(uint8_t raw)
@@ -307,7 +337,10 @@ int tfm_can_wheel_speed_rear_qual_rr_is_in_range(uint8_t raw)
 
 int16_t tfm_can_wheel_speed_rear_omega_rl_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -300000, 300000);
+    const int32_t raw = tfm_can_div_round_s32(p, 10);
+    return (int16_t)tfm_can_clamp_s32(raw, -30000, 30000);
 }
 
 int32_t tfm_can_wheel_speed_rear_omega_rl_decode(int16_t raw)
@@ -322,7 +355,10 @@ int tfm_can_wheel_speed_rear_omega_rl_is_in_range(int16_t raw)
 
 int16_t tfm_can_wheel_speed_rear_omega_rr_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_speed_rear_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -300000, 300000);
+    const int32_t raw = tfm_can_div_round_s32(p, 10);
+    return (int16_t)tfm_can_clamp_s32(raw, -30000, 30000);
 }
 
 int32_t tfm_can_wheel_speed_rear_omega_rr_decode(int16_t raw)
@@ -419,7 +455,10 @@ int tfm_can_vehicle_motion_init(tfm_can_vehicle_motion_t *msg)
 
 uint8_t tfm_can_vehicle_motion_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_vehicle_motion_crc8_decode(uint8_t raw)
@@ -434,7 +473,10 @@ int tfm_can_vehicle_motion_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_vehicle_motion_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_vehicle_motion_alive_counter_decode(uint8_t raw)
@@ -449,7 +491,10 @@ int tfm_can_vehicle_motion_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_vehicle_motion_qual_motion_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_vehicle_motion_qual_motion_decode(uint8_t raw)
@@ -464,7 +509,10 @@ int tfm_can_vehicle_motion_qual_motion_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_vehicle_motion_qual_steer_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_vehicle_motion_qual_steer_decode(uint8_t raw)
@@ -479,7 +527,10 @@ int tfm_can_vehicle_motion_qual_steer_is_in_range(uint8_t raw)
 
 int16_t tfm_can_vehicle_motion_vehicle_speed_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -30000, 100000);
+    const int32_t raw = tfm_can_div_round_s32(p, 10);
+    return (int16_t)tfm_can_clamp_s32(raw, -3000, 10000);
 }
 
 int32_t tfm_can_vehicle_motion_vehicle_speed_decode(int16_t raw)
@@ -494,7 +545,10 @@ int tfm_can_vehicle_motion_vehicle_speed_is_in_range(int16_t raw)
 
 int16_t tfm_can_vehicle_motion_yaw_rate_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -30000, 30000);
+    const int32_t raw = p;
+    return (int16_t)tfm_can_clamp_s32(raw, -30000, 30000);
 }
 
 int32_t tfm_can_vehicle_motion_yaw_rate_decode(int16_t raw)
@@ -509,7 +563,10 @@ int tfm_can_vehicle_motion_yaw_rate_is_in_range(int16_t raw)
 
 int16_t tfm_can_vehicle_motion_steer_angle_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_vehicle_motion_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -10000, 10000);
+    const int32_t raw = p;
+    return (int16_t)tfm_can_clamp_s32(raw, -10000, 10000);
 }
 
 int32_t tfm_can_vehicle_motion_steer_angle_decode(int16_t raw)
@@ -614,7 +671,10 @@ int tfm_can_accel_init(tfm_can_accel_t *msg)
 
 uint8_t tfm_can_accel_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_accel_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_accel_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_accel_crc8_decode(uint8_t raw)
@@ -629,7 +689,10 @@ int tfm_can_accel_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_accel_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_accel_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_accel_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_accel_alive_counter_decode(uint8_t raw)
@@ -644,7 +707,10 @@ int tfm_can_accel_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_accel_qual_ax_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_accel_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_accel_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_accel_qual_ax_decode(uint8_t raw)
@@ -659,7 +725,10 @@ int tfm_can_accel_qual_ax_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_accel_qual_ay_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_accel_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_accel_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_accel_qual_ay_decode(uint8_t raw)
@@ -674,7 +743,10 @@ int tfm_can_accel_qual_ay_is_in_range(uint8_t raw)
 
 int16_t tfm_can_accel_long_accel_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_accel_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_accel_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -20000, 20000);
+    const int32_t raw = tfm_can_div_round_s32(p, 10);
+    return (int16_t)tfm_can_clamp_s32(raw, -2000, 2000);
 }
 
 int32_t tfm_can_accel_long_accel_decode(int16_t raw)
@@ -689,7 +761,10 @@ int tfm_can_accel_long_accel_is_in_range(int16_t raw)
 
 int16_t tfm_can_accel_lat_accel_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_accel_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_accel_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -20000, 20000);
+    const int32_t raw = tfm_can_div_round_s32(p, 10);
+    return (int16_t)tfm_can_clamp_s32(raw, -2000, 2000);
 }
 
 int32_t tfm_can_accel_lat_accel_decode(int16_t raw)
@@ -704,7 +779,10 @@ int tfm_can_accel_lat_accel_is_in_range(int16_t raw)
 
 int16_t tfm_can_accel_lat_speed_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_accel_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_accel_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -20000, 20000);
+    const int32_t raw = p;
+    return (int16_t)tfm_can_clamp_s32(raw, -20000, 20000);
 }
 
 int32_t tfm_can_accel_lat_speed_decode(int16_t raw)
@@ -719,7 +797,10 @@ int tfm_can_accel_lat_speed_is_in_range(int16_t raw)
 
 uint8_t tfm_can_accel_qual_vy_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_accel_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_accel_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_accel_qual_vy_decode(uint8_t raw)
@@ -806,7 +887,10 @@ int tfm_can_wheel_loads_init(tfm_can_wheel_loads_t *msg)
 
 uint8_t tfm_can_wheel_loads_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_loads_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_loads_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_wheel_loads_crc8_decode(uint8_t raw)
@@ -821,7 +905,10 @@ int tfm_can_wheel_loads_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_loads_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_loads_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_loads_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_wheel_loads_alive_counter_decode(uint8_t raw)
@@ -836,7 +923,10 @@ int tfm_can_wheel_loads_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_loads_qual_load_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_loads_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_loads_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_wheel_loads_qual_load_decode(uint8_t raw)
@@ -851,7 +941,10 @@ int tfm_can_wheel_loads_qual_load_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_wheel_loads_load_source_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_wheel_loads_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_loads_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_wheel_loads_load_source_decode(uint8_t raw)
@@ -866,7 +959,10 @@ int tfm_can_wheel_loads_load_source_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_wheel_loads_fz_fl_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_wheel_loads_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_loads_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_wheel_loads_fz_fl_decode(uint16_t raw)
@@ -881,7 +977,10 @@ int tfm_can_wheel_loads_fz_fl_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_wheel_loads_fz_fr_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_wheel_loads_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_loads_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_wheel_loads_fz_fr_decode(uint16_t raw)
@@ -896,7 +995,10 @@ int tfm_can_wheel_loads_fz_fr_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_wheel_loads_fz_rl_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_wheel_loads_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_loads_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_wheel_loads_fz_rl_decode(uint16_t raw)
@@ -911,7 +1013,10 @@ int tfm_can_wheel_loads_fz_rl_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_wheel_loads_fz_rr_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_wheel_loads_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_wheel_loads_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_wheel_loads_fz_rr_decode(uint16_t raw)
@@ -1000,7 +1105,10 @@ int tfm_can_road_tire_init(tfm_can_road_tire_t *msg)
 
 uint8_t tfm_can_road_tire_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_road_tire_crc8_decode(uint8_t raw)
@@ -1015,7 +1123,10 @@ int tfm_can_road_tire_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_road_tire_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_road_tire_alive_counter_decode(uint8_t raw)
@@ -1030,7 +1141,10 @@ int tfm_can_road_tire_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_road_tire_qual_mu_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_road_tire_qual_mu_decode(uint8_t raw)
@@ -1045,7 +1159,10 @@ int tfm_can_road_tire_qual_mu_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_road_tire_qual_pressure_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_road_tire_qual_pressure_decode(uint8_t raw)
@@ -1060,7 +1177,10 @@ int tfm_can_road_tire_qual_pressure_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_road_tire_mu_road_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1500);
+    const int32_t raw = tfm_can_div_round_s32(p, 10);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 150);
 }
 
 int32_t tfm_can_road_tire_mu_road_decode(uint8_t raw)
@@ -1075,7 +1195,10 @@ int tfm_can_road_tire_mu_road_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_road_tire_pressure_fl_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500000);
+    const int32_t raw = tfm_can_div_round_s32(p, 500);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 1000);
 }
 
 int32_t tfm_can_road_tire_pressure_fl_decode(uint16_t raw)
@@ -1090,7 +1213,10 @@ int tfm_can_road_tire_pressure_fl_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_road_tire_pressure_fr_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500000);
+    const int32_t raw = tfm_can_div_round_s32(p, 500);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 1000);
 }
 
 int32_t tfm_can_road_tire_pressure_fr_decode(uint16_t raw)
@@ -1105,7 +1231,10 @@ int tfm_can_road_tire_pressure_fr_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_road_tire_pressure_rl_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500000);
+    const int32_t raw = tfm_can_div_round_s32(p, 500);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 1000);
 }
 
 int32_t tfm_can_road_tire_pressure_rl_decode(uint16_t raw)
@@ -1120,7 +1249,10 @@ int tfm_can_road_tire_pressure_rl_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_road_tire_pressure_rr_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_tire_signals[8], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_tire_signals[8], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500000);
+    const int32_t raw = tfm_can_div_round_s32(p, 500);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 1000);
 }
 
 int32_t tfm_can_road_tire_pressure_rr_decode(uint16_t raw)
@@ -1223,7 +1355,10 @@ int tfm_can_road_mu_wheels_init(tfm_can_road_mu_wheels_t *msg)
 
 uint8_t tfm_can_road_mu_wheels_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_road_mu_wheels_crc8_decode(uint8_t raw)
@@ -1238,7 +1373,10 @@ int tfm_can_road_mu_wheels_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_road_mu_wheels_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_road_mu_wheels_alive_counter_decode(uint8_t raw)
@@ -1253,7 +1391,10 @@ int tfm_can_road_mu_wheels_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_road_mu_wheels_qual_mu_fl_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_road_mu_wheels_qual_mu_fl_decode(uint8_t raw)
@@ -1268,7 +1409,10 @@ int tfm_can_road_mu_wheels_qual_mu_fl_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_road_mu_wheels_qual_mu_fr_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_road_mu_wheels_qual_mu_fr_decode(uint8_t raw)
@@ -1283,7 +1427,10 @@ int tfm_can_road_mu_wheels_qual_mu_fr_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_road_mu_wheels_mu_fl_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 2000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 1000);
 }
 
 int32_t tfm_can_road_mu_wheels_mu_fl_decode(uint16_t raw)
@@ -1298,7 +1445,10 @@ int tfm_can_road_mu_wheels_mu_fl_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_road_mu_wheels_mu_fr_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 2000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 1000);
 }
 
 int32_t tfm_can_road_mu_wheels_mu_fr_decode(uint16_t raw)
@@ -1313,7 +1463,10 @@ int tfm_can_road_mu_wheels_mu_fr_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_road_mu_wheels_mu_rl_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 2000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 1000);
 }
 
 int32_t tfm_can_road_mu_wheels_mu_rl_decode(uint16_t raw)
@@ -1328,7 +1481,10 @@ int tfm_can_road_mu_wheels_mu_rl_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_road_mu_wheels_mu_rr_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 2000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 1000);
 }
 
 int32_t tfm_can_road_mu_wheels_mu_rr_decode(uint16_t raw)
@@ -1343,7 +1499,10 @@ int tfm_can_road_mu_wheels_mu_rr_is_in_range(uint16_t raw)
 
 uint8_t tfm_can_road_mu_wheels_qual_mu_rl_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[8], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[8], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_road_mu_wheels_qual_mu_rl_decode(uint8_t raw)
@@ -1358,7 +1517,10 @@ int tfm_can_road_mu_wheels_qual_mu_rl_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_road_mu_wheels_qual_mu_rr_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[9], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_road_mu_wheels_signals[9], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 3000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 3);
 }
 
 int32_t tfm_can_road_mu_wheels_qual_mu_rr_decode(uint8_t raw)
@@ -1451,7 +1613,10 @@ int tfm_can_forces_fl_init(tfm_can_forces_fl_t *msg)
 
 uint8_t tfm_can_forces_fl_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_fl_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fl_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_forces_fl_crc8_decode(uint8_t raw)
@@ -1466,7 +1631,10 @@ int tfm_can_forces_fl_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_forces_fl_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_fl_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fl_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_forces_fl_alive_counter_decode(uint8_t raw)
@@ -1481,7 +1649,10 @@ int tfm_can_forces_fl_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_forces_fl_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_fl_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fl_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_forces_fl_status_decode(uint8_t raw)
@@ -1496,7 +1667,10 @@ int tfm_can_forces_fl_status_is_in_range(uint8_t raw)
 
 int16_t tfm_can_forces_fl_fx_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_fl_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fl_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -16000000, 16000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2000);
+    return (int16_t)tfm_can_clamp_s32(raw, -8000, 8000);
 }
 
 int32_t tfm_can_forces_fl_fx_decode(int16_t raw)
@@ -1511,7 +1685,10 @@ int tfm_can_forces_fl_fx_is_in_range(int16_t raw)
 
 int16_t tfm_can_forces_fl_fy_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_fl_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fl_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -16000000, 16000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2000);
+    return (int16_t)tfm_can_clamp_s32(raw, -8000, 8000);
 }
 
 int32_t tfm_can_forces_fl_fy_decode(int16_t raw)
@@ -1526,7 +1703,10 @@ int tfm_can_forces_fl_fy_is_in_range(int16_t raw)
 
 int16_t tfm_can_forces_fl_mz_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_fl_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fl_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -1000000, 1000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 500);
+    return (int16_t)tfm_can_clamp_s32(raw, -2000, 2000);
 }
 
 int32_t tfm_can_forces_fl_mz_decode(int16_t raw)
@@ -1541,7 +1721,10 @@ int tfm_can_forces_fl_mz_is_in_range(int16_t raw)
 
 uint8_t tfm_can_forces_fl_utilization_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_fl_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fl_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1250);
+    const int32_t raw = tfm_can_div_round_s32(p, 5);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_forces_fl_utilization_decode(uint8_t raw)
@@ -1634,7 +1817,10 @@ int tfm_can_forces_fr_init(tfm_can_forces_fr_t *msg)
 
 uint8_t tfm_can_forces_fr_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_fr_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fr_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_forces_fr_crc8_decode(uint8_t raw)
@@ -1649,7 +1835,10 @@ int tfm_can_forces_fr_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_forces_fr_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_fr_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fr_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_forces_fr_alive_counter_decode(uint8_t raw)
@@ -1664,7 +1853,10 @@ int tfm_can_forces_fr_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_forces_fr_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_fr_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fr_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_forces_fr_status_decode(uint8_t raw)
@@ -1679,7 +1871,10 @@ int tfm_can_forces_fr_status_is_in_range(uint8_t raw)
 
 int16_t tfm_can_forces_fr_fx_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_fr_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fr_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -16000000, 16000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2000);
+    return (int16_t)tfm_can_clamp_s32(raw, -8000, 8000);
 }
 
 int32_t tfm_can_forces_fr_fx_decode(int16_t raw)
@@ -1694,7 +1889,10 @@ int tfm_can_forces_fr_fx_is_in_range(int16_t raw)
 
 int16_t tfm_can_forces_fr_fy_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_fr_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fr_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -16000000, 16000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2000);
+    return (int16_t)tfm_can_clamp_s32(raw, -8000, 8000);
 }
 
 int32_t tfm_can_forces_fr_fy_decode(int16_t raw)
@@ -1709,7 +1907,10 @@ int tfm_can_forces_fr_fy_is_in_range(int16_t raw)
 
 int16_t tfm_can_forces_fr_mz_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_fr_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fr_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -1000000, 1000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 500);
+    return (int16_t)tfm_can_clamp_s32(raw, -2000, 2000);
 }
 
 int32_t tfm_can_forces_fr_mz_decode(int16_t raw)
@@ -1724,7 +1925,10 @@ int tfm_can_forces_fr_mz_is_in_range(int16_t raw)
 
 uint8_t tfm_can_forces_fr_utilization_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_fr_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_fr_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1250);
+    const int32_t raw = tfm_can_div_round_s32(p, 5);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_forces_fr_utilization_decode(uint8_t raw)
@@ -1817,7 +2021,10 @@ int tfm_can_forces_rl_init(tfm_can_forces_rl_t *msg)
 
 uint8_t tfm_can_forces_rl_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_rl_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rl_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_forces_rl_crc8_decode(uint8_t raw)
@@ -1832,7 +2039,10 @@ int tfm_can_forces_rl_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_forces_rl_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_rl_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rl_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_forces_rl_alive_counter_decode(uint8_t raw)
@@ -1847,7 +2057,10 @@ int tfm_can_forces_rl_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_forces_rl_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_rl_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rl_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_forces_rl_status_decode(uint8_t raw)
@@ -1862,7 +2075,10 @@ int tfm_can_forces_rl_status_is_in_range(uint8_t raw)
 
 int16_t tfm_can_forces_rl_fx_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_rl_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rl_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -16000000, 16000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2000);
+    return (int16_t)tfm_can_clamp_s32(raw, -8000, 8000);
 }
 
 int32_t tfm_can_forces_rl_fx_decode(int16_t raw)
@@ -1877,7 +2093,10 @@ int tfm_can_forces_rl_fx_is_in_range(int16_t raw)
 
 int16_t tfm_can_forces_rl_fy_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_rl_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rl_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -16000000, 16000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2000);
+    return (int16_t)tfm_can_clamp_s32(raw, -8000, 8000);
 }
 
 int32_t tfm_can_forces_rl_fy_decode(int16_t raw)
@@ -1892,7 +2111,10 @@ int tfm_can_forces_rl_fy_is_in_range(int16_t raw)
 
 int16_t tfm_can_forces_rl_mz_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_rl_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rl_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -1000000, 1000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 500);
+    return (int16_t)tfm_can_clamp_s32(raw, -2000, 2000);
 }
 
 int32_t tfm_can_forces_rl_mz_decode(int16_t raw)
@@ -1907,7 +2129,10 @@ int tfm_can_forces_rl_mz_is_in_range(int16_t raw)
 
 uint8_t tfm_can_forces_rl_utilization_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_rl_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rl_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1250);
+    const int32_t raw = tfm_can_div_round_s32(p, 5);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_forces_rl_utilization_decode(uint8_t raw)
@@ -2000,7 +2225,10 @@ int tfm_can_forces_rr_init(tfm_can_forces_rr_t *msg)
 
 uint8_t tfm_can_forces_rr_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_rr_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rr_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_forces_rr_crc8_decode(uint8_t raw)
@@ -2015,7 +2243,10 @@ int tfm_can_forces_rr_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_forces_rr_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_rr_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rr_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_forces_rr_alive_counter_decode(uint8_t raw)
@@ -2030,7 +2261,10 @@ int tfm_can_forces_rr_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_forces_rr_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_rr_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rr_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_forces_rr_status_decode(uint8_t raw)
@@ -2045,7 +2279,10 @@ int tfm_can_forces_rr_status_is_in_range(uint8_t raw)
 
 int16_t tfm_can_forces_rr_fx_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_rr_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rr_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -16000000, 16000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2000);
+    return (int16_t)tfm_can_clamp_s32(raw, -8000, 8000);
 }
 
 int32_t tfm_can_forces_rr_fx_decode(int16_t raw)
@@ -2060,7 +2297,10 @@ int tfm_can_forces_rr_fx_is_in_range(int16_t raw)
 
 int16_t tfm_can_forces_rr_fy_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_rr_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rr_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -16000000, 16000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 2000);
+    return (int16_t)tfm_can_clamp_s32(raw, -8000, 8000);
 }
 
 int32_t tfm_can_forces_rr_fy_decode(int16_t raw)
@@ -2075,7 +2315,10 @@ int tfm_can_forces_rr_fy_is_in_range(int16_t raw)
 
 int16_t tfm_can_forces_rr_mz_encode(int32_t phys)
 {
-    return (int16_t)tfm_can_signal_encode(&tfm_can_forces_rr_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rr_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, -1000000, 1000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 500);
+    return (int16_t)tfm_can_clamp_s32(raw, -2000, 2000);
 }
 
 int32_t tfm_can_forces_rr_mz_decode(int16_t raw)
@@ -2090,7 +2333,10 @@ int tfm_can_forces_rr_mz_is_in_range(int16_t raw)
 
 uint8_t tfm_can_forces_rr_utilization_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_forces_rr_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_forces_rr_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1250);
+    const int32_t raw = tfm_can_div_round_s32(p, 5);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_forces_rr_utilization_decode(uint8_t raw)
@@ -2173,7 +2419,10 @@ int tfm_can_limits_fl_init(tfm_can_limits_fl_t *msg)
 
 uint8_t tfm_can_limits_fl_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fl_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fl_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_limits_fl_crc8_decode(uint8_t raw)
@@ -2188,7 +2437,10 @@ int tfm_can_limits_fl_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_fl_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fl_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fl_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_limits_fl_alive_counter_decode(uint8_t raw)
@@ -2203,7 +2455,10 @@ int tfm_can_limits_fl_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_fl_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fl_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fl_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_limits_fl_status_decode(uint8_t raw)
@@ -2218,7 +2473,10 @@ int tfm_can_limits_fl_status_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_limits_fl_fx_max_brake_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_limits_fl_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fl_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_limits_fl_fx_max_brake_decode(uint16_t raw)
@@ -2233,7 +2491,10 @@ int tfm_can_limits_fl_fx_max_brake_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_limits_fl_fy_max_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_limits_fl_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fl_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_limits_fl_fy_max_decode(uint16_t raw)
@@ -2248,7 +2509,10 @@ int tfm_can_limits_fl_fy_max_is_in_range(uint16_t raw)
 
 uint8_t tfm_can_limits_fl_slip_peak_brake_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fl_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fl_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_fl_slip_peak_brake_decode(uint8_t raw)
@@ -2263,7 +2527,10 @@ int tfm_can_limits_fl_slip_peak_brake_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_fl_slip_peak_drive_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fl_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fl_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_fl_slip_peak_drive_decode(uint8_t raw)
@@ -2278,7 +2545,10 @@ int tfm_can_limits_fl_slip_peak_drive_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_fl_alpha_peak_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fl_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fl_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 250);
+    const int32_t raw = p;
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_fl_alpha_peak_decode(uint8_t raw)
@@ -2361,7 +2631,10 @@ int tfm_can_limits_fr_init(tfm_can_limits_fr_t *msg)
 
 uint8_t tfm_can_limits_fr_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fr_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fr_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_limits_fr_crc8_decode(uint8_t raw)
@@ -2376,7 +2649,10 @@ int tfm_can_limits_fr_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_fr_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fr_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fr_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_limits_fr_alive_counter_decode(uint8_t raw)
@@ -2391,7 +2667,10 @@ int tfm_can_limits_fr_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_fr_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fr_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fr_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_limits_fr_status_decode(uint8_t raw)
@@ -2406,7 +2685,10 @@ int tfm_can_limits_fr_status_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_limits_fr_fx_max_brake_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_limits_fr_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fr_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_limits_fr_fx_max_brake_decode(uint16_t raw)
@@ -2421,7 +2703,10 @@ int tfm_can_limits_fr_fx_max_brake_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_limits_fr_fy_max_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_limits_fr_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fr_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_limits_fr_fy_max_decode(uint16_t raw)
@@ -2436,7 +2721,10 @@ int tfm_can_limits_fr_fy_max_is_in_range(uint16_t raw)
 
 uint8_t tfm_can_limits_fr_slip_peak_brake_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fr_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fr_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_fr_slip_peak_brake_decode(uint8_t raw)
@@ -2451,7 +2739,10 @@ int tfm_can_limits_fr_slip_peak_brake_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_fr_slip_peak_drive_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fr_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fr_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_fr_slip_peak_drive_decode(uint8_t raw)
@@ -2466,7 +2757,10 @@ int tfm_can_limits_fr_slip_peak_drive_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_fr_alpha_peak_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_fr_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_fr_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 250);
+    const int32_t raw = p;
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_fr_alpha_peak_decode(uint8_t raw)
@@ -2549,7 +2843,10 @@ int tfm_can_limits_rl_init(tfm_can_limits_rl_t *msg)
 
 uint8_t tfm_can_limits_rl_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rl_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rl_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_limits_rl_crc8_decode(uint8_t raw)
@@ -2564,7 +2861,10 @@ int tfm_can_limits_rl_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_rl_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rl_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rl_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_limits_rl_alive_counter_decode(uint8_t raw)
@@ -2579,7 +2879,10 @@ int tfm_can_limits_rl_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_rl_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rl_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rl_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_limits_rl_status_decode(uint8_t raw)
@@ -2594,7 +2897,10 @@ int tfm_can_limits_rl_status_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_limits_rl_fx_max_brake_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_limits_rl_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rl_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_limits_rl_fx_max_brake_decode(uint16_t raw)
@@ -2609,7 +2915,10 @@ int tfm_can_limits_rl_fx_max_brake_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_limits_rl_fy_max_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_limits_rl_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rl_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_limits_rl_fy_max_decode(uint16_t raw)
@@ -2624,7 +2933,10 @@ int tfm_can_limits_rl_fy_max_is_in_range(uint16_t raw)
 
 uint8_t tfm_can_limits_rl_slip_peak_brake_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rl_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rl_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_rl_slip_peak_brake_decode(uint8_t raw)
@@ -2639,7 +2951,10 @@ int tfm_can_limits_rl_slip_peak_brake_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_rl_slip_peak_drive_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rl_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rl_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_rl_slip_peak_drive_decode(uint8_t raw)
@@ -2654,7 +2969,10 @@ int tfm_can_limits_rl_slip_peak_drive_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_rl_alpha_peak_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rl_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rl_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 250);
+    const int32_t raw = p;
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_rl_alpha_peak_decode(uint8_t raw)
@@ -2737,7 +3055,10 @@ int tfm_can_limits_rr_init(tfm_can_limits_rr_t *msg)
 
 uint8_t tfm_can_limits_rr_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rr_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rr_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_limits_rr_crc8_decode(uint8_t raw)
@@ -2752,7 +3073,10 @@ int tfm_can_limits_rr_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_rr_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rr_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rr_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_limits_rr_alive_counter_decode(uint8_t raw)
@@ -2767,7 +3091,10 @@ int tfm_can_limits_rr_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_rr_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rr_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rr_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_limits_rr_status_decode(uint8_t raw)
@@ -2782,7 +3109,10 @@ int tfm_can_limits_rr_status_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_limits_rr_fx_max_brake_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_limits_rr_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rr_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_limits_rr_fx_max_brake_decode(uint16_t raw)
@@ -2797,7 +3127,10 @@ int tfm_can_limits_rr_fx_max_brake_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_limits_rr_fy_max_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_limits_rr_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rr_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_limits_rr_fy_max_decode(uint16_t raw)
@@ -2812,7 +3145,10 @@ int tfm_can_limits_rr_fy_max_is_in_range(uint16_t raw)
 
 uint8_t tfm_can_limits_rr_slip_peak_brake_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rr_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rr_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_rr_slip_peak_brake_decode(uint8_t raw)
@@ -2827,7 +3163,10 @@ int tfm_can_limits_rr_slip_peak_brake_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_rr_slip_peak_drive_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rr_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rr_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 500);
+    const int32_t raw = tfm_can_div_round_s32(p, 2);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_rr_slip_peak_drive_decode(uint8_t raw)
@@ -2842,7 +3181,10 @@ int tfm_can_limits_rr_slip_peak_drive_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_limits_rr_alpha_peak_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_limits_rr_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_limits_rr_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 250);
+    const int32_t raw = p;
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 250);
 }
 
 int32_t tfm_can_limits_rr_alpha_peak_decode(uint8_t raw)
@@ -2923,7 +3265,10 @@ int tfm_can_drive_limits_init(tfm_can_drive_limits_t *msg)
 
 uint8_t tfm_can_drive_limits_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_drive_limits_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_drive_limits_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_drive_limits_crc8_decode(uint8_t raw)
@@ -2938,7 +3283,10 @@ int tfm_can_drive_limits_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_drive_limits_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_drive_limits_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_drive_limits_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_drive_limits_alive_counter_decode(uint8_t raw)
@@ -2953,7 +3301,10 @@ int tfm_can_drive_limits_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_drive_limits_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_drive_limits_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_drive_limits_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_drive_limits_status_decode(uint8_t raw)
@@ -2968,7 +3319,10 @@ int tfm_can_drive_limits_status_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_drive_limits_fx_max_drive_fl_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_drive_limits_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_drive_limits_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_drive_limits_fx_max_drive_fl_decode(uint16_t raw)
@@ -2983,7 +3337,10 @@ int tfm_can_drive_limits_fx_max_drive_fl_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_drive_limits_fx_max_drive_fr_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_drive_limits_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_drive_limits_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_drive_limits_fx_max_drive_fr_decode(uint16_t raw)
@@ -2998,7 +3355,10 @@ int tfm_can_drive_limits_fx_max_drive_fr_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_drive_limits_fx_max_drive_rl_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_drive_limits_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_drive_limits_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_drive_limits_fx_max_drive_rl_decode(uint16_t raw)
@@ -3013,7 +3373,10 @@ int tfm_can_drive_limits_fx_max_drive_rl_is_in_range(uint16_t raw)
 
 uint16_t tfm_can_drive_limits_fx_max_drive_rr_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_drive_limits_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_drive_limits_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 20000000);
+    const int32_t raw = tfm_can_div_round_s32(p, 5000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 4000);
 }
 
 int32_t tfm_can_drive_limits_fx_max_drive_rr_decode(uint16_t raw)
@@ -3139,7 +3502,10 @@ int tfm_can_health_init(tfm_can_health_t *msg)
 
 uint8_t tfm_can_health_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_crc8_decode(uint8_t raw)
@@ -3154,7 +3520,10 @@ int tfm_can_health_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_health_alive_counter_decode(uint8_t raw)
@@ -3169,7 +3538,10 @@ int tfm_can_health_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_state_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_health_state_decode(uint8_t raw)
@@ -3184,7 +3556,10 @@ int tfm_can_health_state_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_health_cycle_count_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_health_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 65535000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 65535);
 }
 
 int32_t tfm_can_health_cycle_count_decode(uint16_t raw)
@@ -3199,7 +3574,10 @@ int tfm_can_health_cycle_count_is_in_range(uint16_t raw)
 
 uint8_t tfm_can_health_overruns_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_overruns_decode(uint8_t raw)
@@ -3214,7 +3592,10 @@ int tfm_can_health_overruns_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_health_max_step_time_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_health_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 65535000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 65535);
 }
 
 int32_t tfm_can_health_max_step_time_decode(uint16_t raw)
@@ -3229,7 +3610,10 @@ int tfm_can_health_max_step_time_is_in_range(uint16_t raw)
 
 uint8_t tfm_can_health_timeout_wheel_speed_front_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 1);
 }
 
 int32_t tfm_can_health_timeout_wheel_speed_front_decode(uint8_t raw)
@@ -3244,7 +3628,10 @@ int tfm_can_health_timeout_wheel_speed_front_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_timeout_wheel_speed_rear_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 1);
 }
 
 int32_t tfm_can_health_timeout_wheel_speed_rear_decode(uint8_t raw)
@@ -3259,7 +3646,10 @@ int tfm_can_health_timeout_wheel_speed_rear_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_timeout_vehicle_motion_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[8], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[8], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 1);
 }
 
 int32_t tfm_can_health_timeout_vehicle_motion_decode(uint8_t raw)
@@ -3274,7 +3664,10 @@ int tfm_can_health_timeout_vehicle_motion_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_timeout_accel_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[9], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[9], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 1);
 }
 
 int32_t tfm_can_health_timeout_accel_decode(uint8_t raw)
@@ -3289,7 +3682,10 @@ int tfm_can_health_timeout_accel_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_timeout_wheel_loads_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[10], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[10], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 1);
 }
 
 int32_t tfm_can_health_timeout_wheel_loads_decode(uint8_t raw)
@@ -3304,7 +3700,10 @@ int tfm_can_health_timeout_wheel_loads_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_timeout_road_tire_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[11], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[11], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 1);
 }
 
 int32_t tfm_can_health_timeout_road_tire_decode(uint8_t raw)
@@ -3319,7 +3718,10 @@ int tfm_can_health_timeout_road_tire_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_timeout_road_mu_wheels_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[12], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[12], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 1);
 }
 
 int32_t tfm_can_health_timeout_road_mu_wheels_decode(uint8_t raw)
@@ -3334,7 +3736,10 @@ int tfm_can_health_timeout_road_mu_wheels_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_mu_fallback_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_signals[13], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_signals[13], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 1000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 1);
 }
 
 int32_t tfm_can_health_mu_fallback_decode(uint8_t raw)
@@ -3409,7 +3814,10 @@ int tfm_can_health_calib_init(tfm_can_health_calib_t *msg)
 
 uint8_t tfm_can_health_calib_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_calib_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_calib_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_calib_crc8_decode(uint8_t raw)
@@ -3424,7 +3832,10 @@ int tfm_can_health_calib_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_calib_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_calib_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_calib_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_health_calib_alive_counter_decode(uint8_t raw)
@@ -3439,7 +3850,10 @@ int tfm_can_health_calib_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_calib_table_status_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_calib_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_calib_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_health_calib_table_status_decode(uint8_t raw)
@@ -3454,7 +3868,10 @@ int tfm_can_health_calib_table_status_is_in_range(uint8_t raw)
 
 uint16_t tfm_can_health_calib_table_id_encode(int32_t phys)
 {
-    return (uint16_t)tfm_can_signal_encode(&tfm_can_health_calib_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_calib_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 65535000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint16_t)tfm_can_clamp_s32(raw, 0, 65535);
 }
 
 int32_t tfm_can_health_calib_table_id_decode(uint16_t raw)
@@ -3544,7 +3961,10 @@ int tfm_can_health_faults_init(tfm_can_health_faults_t *msg)
 
 uint8_t tfm_can_health_faults_crc8_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_faults_signals[0], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_faults_signals[0], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_faults_crc8_decode(uint8_t raw)
@@ -3559,7 +3979,10 @@ int tfm_can_health_faults_crc8_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_faults_alive_counter_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_faults_signals[1], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_faults_signals[1], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 15000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 15);
 }
 
 int32_t tfm_can_health_faults_alive_counter_decode(uint8_t raw)
@@ -3574,7 +3997,10 @@ int tfm_can_health_faults_alive_counter_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_faults_crc_errors_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_faults_signals[2], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_faults_signals[2], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_faults_crc_errors_decode(uint8_t raw)
@@ -3589,7 +4015,10 @@ int tfm_can_health_faults_crc_errors_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_faults_counter_errors_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_faults_signals[3], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_faults_signals[3], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_faults_counter_errors_decode(uint8_t raw)
@@ -3604,7 +4033,10 @@ int tfm_can_health_faults_counter_errors_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_faults_lost_frames_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_faults_signals[4], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_faults_signals[4], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_faults_lost_frames_decode(uint8_t raw)
@@ -3619,7 +4051,10 @@ int tfm_can_health_faults_lost_frames_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_faults_dlc_errors_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_faults_signals[5], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_faults_signals[5], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_faults_dlc_errors_decode(uint8_t raw)
@@ -3634,7 +4069,10 @@ int tfm_can_health_faults_dlc_errors_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_faults_timeouts_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_faults_signals[6], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_faults_signals[6], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_faults_timeouts_decode(uint8_t raw)
@@ -3649,7 +4087,10 @@ int tfm_can_health_faults_timeouts_is_in_range(uint8_t raw)
 
 uint8_t tfm_can_health_faults_range_errors_encode(int32_t phys)
 {
-    return (uint8_t)tfm_can_signal_encode(&tfm_can_health_faults_signals[7], (int64_t)phys);
+    /* tfm_can_signal_encode(&tfm_can_health_faults_signals[7], phys) with its constants */
+    const int32_t p = tfm_can_clamp_s32(phys, 0, 255000);
+    const int32_t raw = tfm_can_div_round_s32(p, 1000);
+    return (uint8_t)tfm_can_clamp_s32(raw, 0, 255);
 }
 
 int32_t tfm_can_health_faults_range_errors_decode(uint8_t raw)

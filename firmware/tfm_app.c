@@ -273,17 +273,6 @@ static void put_raw(uint8_t *data, const tfm_can_signal_t *sig, int64_t raw)
     tfm_can_signal_put(data, sig, clamp_raw(sig, raw));
 }
 
-/** Put a fixed-point physical value x (Q with frac_bits) through the DBC
- *  encoding (x 10^phys_exp, clamped to the DBC range, rounded to nearest). */
-static void put_fixed(uint8_t *data, const tfm_can_signal_t *sig, int32_t x, uint32_t frac_bits)
-{
-    /* round(x 10^e / 2^frac) = round(x (10^e 2^(16 - frac)) / 2^16) for
-     * frac <= 16 (the same integer product, rounded at the same bit): one
-     * tfm_mul_q16 (10^e 2^4 <= 1.6e7 fits int32) instead of the general shift */
-    const int32_t phys = tfm_mul_q16(x, POW10[sig->phys_exp] * (int32_t)(1u << (16u - frac_bits)));
-    tfm_can_signal_put(data, sig, tfm_can_signal_encode(sig, (int64_t)phys));
-}
-
 static void begin_frame(tfm_can_frame_t *fr, const tfm_can_message_t *msg)
 {
     (void)memset(fr, 0, sizeof *fr);
@@ -306,47 +295,89 @@ static uint32_t wheel_status(const tfm_est_wheel_output_t *o, uint32_t mu_degrad
     return (invalid != 0u) ? OUT_SAFE_VALUE : ((degraded != 0u) ? OUT_DEGRADED : OUT_VALID);
 }
 
+/** x (Q with frac_bits <= 16) in the signal's physical units (x 10^phys_exp,
+ *  rounded): the input of its generated _encode. */
+static int32_t phys_fixed(const tfm_can_signal_t *sig, int32_t x, uint32_t frac_bits)
+{
+    /* round(x 10^e / 2^frac) = round(x (10^e 2^(16 - frac)) / 2^16) for
+     * frac <= 16 (the same integer product, rounded at the same bit): one
+     * tfm_mul_q16 (10^e 2^4 <= 1.6e7 fits int32) instead of the general shift */
+    return tfm_mul_q16(x, POW10[sig->phys_exp] * (int32_t)(1u << (16u - frac_bits)));
+}
+
+/* The wheel frames are encoded by the generated per-signal encoders (the DBC
+ * constants folded: clamp, rounded division by a constant) and packed by the
+ * generated per-message pack.  The four TFM_Forces<W> (TFM_Limits<W>)
+ * messages have one signal layout and range (tests/firmware/test_tfm_app.c
+ * compares their descriptors field by field), so every wheel uses the FL
+ * encoders and pack, with its own frame id.  Status (2..4) and the zeroed
+ * Crc8 / AliveCounter are inside their raw ranges; tfm_can_e2e_protect then
+ * writes those two. */
 TFM_APP_NOINLINE static uint32_t emit_wheel_frames(tfm_app_t *app, tfm_can_frame_t tx[TFM_APP_TX_MAX])
 {
+    const tfm_can_signal_t *const fs = tfm_can_forces_fl_signals;
+    const tfm_can_signal_t *const ls = tfm_can_limits_fl_signals;
+    const tfm_can_signal_t *const ds = tfm_can_drive_limits_signals;
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         const tfm_est_wheel_output_t *o = &app->out.wheel[w];
-        const uint32_t status = wheel_status(o, (uint32_t)app->mu_degraded >> w);
+        const uint8_t status = (uint8_t)wheel_status(o, (uint32_t)app->mu_degraded >> w);
 
-        const tfm_can_message_t *fm = &tfm_can_messages[TFM_CAN_FORCES_FL_INDEX + w];
+        tfm_can_forces_fl_t fm;
+        (void)tfm_can_forces_fl_init(&fm);
+        fm.status = status;
+        fm.fx = tfm_can_forces_fl_fx_encode(phys_fixed(&fs[FORCES_FX], o->fx_q12, 12u));
+        fm.fy = tfm_can_forces_fl_fy_encode(phys_fixed(&fs[FORCES_FY], o->fy_q12, 12u));
+        fm.mz = tfm_can_forces_fl_mz_encode(phys_fixed(&fs[FORCES_MZ], o->mz_q12, 12u));
+        fm.utilization = tfm_can_forces_fl_utilization_encode(
+            phys_fixed(&fs[FORCES_UTIL], o->utilization_q16, 16u));
+        const tfm_can_message_t *fmsg = &tfm_can_messages[TFM_CAN_FORCES_FL_INDEX + w];
         tfm_can_frame_t *f = &tx[w];
-        begin_frame(f, fm);
-        put_raw(f->data, &fm->signals[SIG_STATUS], (int64_t)status);
-        put_fixed(f->data, &fm->signals[FORCES_FX], o->fx_q12, 12u);
-        put_fixed(f->data, &fm->signals[FORCES_FY], o->fy_q12, 12u);
-        put_fixed(f->data, &fm->signals[FORCES_MZ], o->mz_q12, 12u);
-        put_fixed(f->data, &fm->signals[FORCES_UTIL], o->utilization_q16, 16u);
-        end_frame(app, f, fm, w);
+        begin_frame(f, fmsg);
+        (void)tfm_can_forces_fl_pack(f->data, &fm, sizeof f->data);
+        end_frame(app, f, fmsg, w);
 
-        const tfm_can_message_t *lm = &tfm_can_messages[TFM_CAN_LIMITS_FL_INDEX + w];
+        tfm_can_limits_fl_t lm;
+        (void)tfm_can_limits_fl_init(&lm);
+        lm.status = status;
+        lm.fx_max_brake = tfm_can_limits_fl_fx_max_brake_encode(
+            phys_fixed(&ls[LIMITS_FX_MAX_BRAKE], o->fx_max_brake_q12, 12u));
+        lm.fy_max = tfm_can_limits_fl_fy_max_encode(phys_fixed(&ls[LIMITS_FY_MAX], o->fy_max_q12, 12u));
+        lm.slip_peak_brake = tfm_can_limits_fl_slip_peak_brake_encode(
+            phys_fixed(&ls[LIMITS_SLIP_BRAKE], tfm_sat_abs_s32(o->slip_ratio_peak_brake_q16), 16u));
+        lm.slip_peak_drive = tfm_can_limits_fl_slip_peak_drive_encode(
+            phys_fixed(&ls[LIMITS_SLIP_DRIVE], o->slip_ratio_peak_drive_q16, 16u));
+        lm.alpha_peak = tfm_can_limits_fl_alpha_peak_encode(
+            phys_fixed(&ls[LIMITS_ALPHA], o->slip_angle_peak_q16, 16u));
+        const tfm_can_message_t *lmsg = &tfm_can_messages[TFM_CAN_LIMITS_FL_INDEX + w];
         tfm_can_frame_t *l = &tx[TFM_EST_WHEELS + w];
-        begin_frame(l, lm);
-        put_raw(l->data, &lm->signals[SIG_STATUS], (int64_t)status);
-        put_fixed(l->data, &lm->signals[LIMITS_FX_MAX_BRAKE], o->fx_max_brake_q12, 12u);
-        put_fixed(l->data, &lm->signals[LIMITS_FY_MAX], o->fy_max_q12, 12u);
-        put_fixed(l->data, &lm->signals[LIMITS_SLIP_BRAKE], tfm_sat_abs_s32(o->slip_ratio_peak_brake_q16), 16u);
-        put_fixed(l->data, &lm->signals[LIMITS_SLIP_DRIVE], o->slip_ratio_peak_drive_q16, 16u);
-        put_fixed(l->data, &lm->signals[LIMITS_ALPHA], o->slip_angle_peak_q16, 16u);
-        end_frame(app, l, lm, TFM_EST_WHEELS + w);
+        begin_frame(l, lmsg);
+        (void)tfm_can_limits_fl_pack(l->data, &lm, sizeof l->data);
+        end_frame(app, l, lmsg, TFM_EST_WHEELS + w);
     }
     /* driving maxima of the four wheels; status: the worst wheel (numerically
      * largest of Valid 2 < Degraded 3 < SafeValue 4) */
-    const tfm_can_message_t *dm = &tfm_can_messages[TFM_CAN_DRIVE_LIMITS_INDEX];
-    tfm_can_frame_t *d = &tx[2u * TFM_EST_WHEELS];
-    begin_frame(d, dm);
     uint32_t worst = OUT_VALID;
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
-        const tfm_est_wheel_output_t *o = &app->out.wheel[w];
-        const uint32_t st = wheel_status(o, (uint32_t)app->mu_degraded >> w);
+        const uint32_t st = wheel_status(&app->out.wheel[w], (uint32_t)app->mu_degraded >> w);
         worst = (st > worst) ? st : worst;
-        put_fixed(d->data, &dm->signals[DRIVE_FX_MAX0 + (int32_t)w], o->fx_max_drive_q12, 12u);
     }
-    put_raw(d->data, &dm->signals[SIG_STATUS], (int64_t)worst);
-    end_frame(app, d, dm, 2u * TFM_EST_WHEELS);
+    const tfm_est_wheel_output_t *ow = app->out.wheel;
+    tfm_can_drive_limits_t dm;
+    (void)tfm_can_drive_limits_init(&dm);
+    dm.status = (uint8_t)worst;
+    dm.fx_max_drive_fl = tfm_can_drive_limits_fx_max_drive_fl_encode(
+        phys_fixed(&ds[DRIVE_FX_MAX0], ow[0].fx_max_drive_q12, 12u));
+    dm.fx_max_drive_fr = tfm_can_drive_limits_fx_max_drive_fr_encode(
+        phys_fixed(&ds[DRIVE_FX_MAX0 + 1], ow[1].fx_max_drive_q12, 12u));
+    dm.fx_max_drive_rl = tfm_can_drive_limits_fx_max_drive_rl_encode(
+        phys_fixed(&ds[DRIVE_FX_MAX0 + 2], ow[2].fx_max_drive_q12, 12u));
+    dm.fx_max_drive_rr = tfm_can_drive_limits_fx_max_drive_rr_encode(
+        phys_fixed(&ds[DRIVE_FX_MAX0 + 3], ow[3].fx_max_drive_q12, 12u));
+    const tfm_can_message_t *dmsg = &tfm_can_messages[TFM_CAN_DRIVE_LIMITS_INDEX];
+    tfm_can_frame_t *d = &tx[2u * TFM_EST_WHEELS];
+    begin_frame(d, dmsg);
+    (void)tfm_can_drive_limits_pack(d->data, &dm, sizeof d->data);
+    end_frame(app, d, dmsg, 2u * TFM_EST_WHEELS);
     return TFM_APP_WHEEL_FRAMES;
 }
 

@@ -268,6 +268,62 @@ static void test_every_signal(void **state)
     }
 }
 
+/* The generated per-signal encoders are tfm_can_signal_encode's steps with
+ * the signal's constants (can/dbc2c.py): the same value for every physical
+ * input.  Per signal: both sides of every rounding boundary of the raw range
+ * (all raws when the range has <= 70,000 values, else 20,000 spread over it),
+ * the DBC limits +- 2, the C type's limits, and 10^4 pseudo-random values of
+ * the physical C type (fixed seed). */
+static uint64_t lcg_next(uint64_t *x)
+{
+    *x = (*x * 6364136223846793005ull) + 1442695040888963407ull;
+    return *x >> 11;
+}
+
+static void check_encode_same(const sig_case_t *c, int64_t phys)
+{
+    if (phys < c->phys_tmin || phys > c->phys_tmax) {
+        return;
+    }
+    if (c->enc(phys) != tfm_can_signal_encode(c->sig, phys)) {
+        fail_msg("%s: encode(%lld) = %lld, descriptor encode %lld", c->name, (long long)phys,
+                 (long long)c->enc(phys), (long long)tfm_can_signal_encode(c->sig, phys));
+    }
+}
+
+static void test_generated_encode_equals_descriptor(void **state)
+{
+    (void)state;
+    uint64_t seed = 0x7466u;
+    for (size_t i = 0; i < SIG_CASE_COUNT; i++) {
+        const sig_case_t *c = &sig_cases[i];
+        const tfm_can_signal_t *s = c->sig;
+        const int64_t span = s->raw_max - s->raw_min;
+        const int64_t step = (span <= 70000) ? 1 : (span / 20000) + 1;
+        const int64_t h = (int64_t)s->factor_num / 2;
+        for (int64_t raw = s->raw_min; raw <= s->raw_max; raw += step) {
+            const int64_t phys = raw * (int64_t)s->factor_num + (int64_t)s->offset_num;
+            const int64_t probes[7] = { phys, phys - 1, phys + 1, phys - h, phys - h - 1, phys + h,
+                                        phys + h + 1 };
+            for (size_t k = 0; k < 7u; k++) {
+                check_encode_same(c, probes[k]);
+            }
+        }
+        for (int64_t d = -2; d <= 2; d++) {
+            check_encode_same(c, s->min_phys + d);
+            check_encode_same(c, s->max_phys + d);
+        }
+        check_encode_same(c, c->phys_tmin);
+        check_encode_same(c, c->phys_tmax);
+        for (int k = 0; k < 10000; k++) {
+            const uint64_t u = lcg_next(&seed);
+            const int64_t phys = (c->phys_tmax > INT32_MAX) ? (int64_t)(u >> 10) - (int64_t)(1ull << 42)
+                                                           : (int64_t)(int32_t)(uint32_t)u;
+            check_encode_same(c, phys);
+        }
+    }
+}
+
 /* ---- per message --------------------------------------------------------- */
 enum { PAT_MIN = 0, PAT_MAX = 1, PAT_MID = 2, PAT_ALT = 3 };
 
@@ -364,6 +420,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_signal),
+        cmocka_unit_test(test_generated_encode_equals_descriptor),
         TFM_CAN_MESSAGE_LIST(MSG_ENTRY)
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

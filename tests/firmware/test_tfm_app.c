@@ -149,6 +149,46 @@ static void check_name(uint32_t msg, int32_t index, const char *name)
     }
 }
 
+/* emit_wheel_frames packs every wheel's TFM_Forces<W> / TFM_Limits<W> with
+ * the generated FL encoders and pack: each wheel's message must have the FL
+ * message's signals exactly (name, position, size, order, sign, scaling,
+ * range), else a DBC edit would silently mis-encode a wheel. */
+/* index of the first signal of message other that differs from message ref's
+ * (or the count when the lengths / counts differ), -1 if none */
+static int32_t first_layout_difference(uint32_t ref, uint32_t other)
+{
+    const tfm_can_message_t *a = &tfm_can_messages[ref];
+    const tfm_can_message_t *b = &tfm_can_messages[other];
+    if (a->length != b->length || a->signal_count != b->signal_count) {
+        return (int32_t)a->signal_count;
+    }
+    for (uint32_t i = 0; i < a->signal_count; i++) {
+        const tfm_can_signal_t *x = &a->signals[i];
+        const tfm_can_signal_t *y = &b->signals[i];
+        if (strcmp(x->name, y->name) != 0 || x->start_bit != y->start_bit || x->bit_len != y->bit_len ||
+            x->byte_order != y->byte_order || x->is_signed != y->is_signed || x->role != y->role ||
+            x->phys_exp != y->phys_exp || x->factor_num != y->factor_num ||
+            x->offset_num != y->offset_num || x->min_phys != y->min_phys || x->max_phys != y->max_phys ||
+            x->raw_min != y->raw_min || x->raw_max != y->raw_max) {
+            return (int32_t)i;
+        }
+    }
+    return -1;
+}
+
+static void wheel_messages_share_the_fl_layout(void **state)
+{
+    (void)state;
+    for (uint32_t w = 1; w < TFM_EST_WHEELS; w++) {
+        assert_int_equal(first_layout_difference(TFM_CAN_FORCES_FL_INDEX, TFM_CAN_FORCES_FL_INDEX + w), -1);
+        assert_int_equal(first_layout_difference(TFM_CAN_LIMITS_FL_INDEX, TFM_CAN_LIMITS_FL_INDEX + w), -1);
+    }
+    /* the check tells other layouts apart: Forces (7 signals) vs Limits (8),
+     * and TFM_Health vs TFM_HealthCalib (first difference at signal 2) */
+    assert_int_equal(first_layout_difference(TFM_CAN_FORCES_FL_INDEX, TFM_CAN_LIMITS_FL_INDEX), 7);
+    assert_true(first_layout_difference(TFM_CAN_HEALTH_INDEX, TFM_CAN_HEALTH_CALIB_INDEX) >= 2);
+}
+
 static void signal_indices_match_descriptor_names(void **state)
 {
     (void)state;
@@ -878,6 +918,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(signal_indices_match_descriptor_names),
+        cmocka_unit_test(wheel_messages_share_the_fl_layout),
         cmocka_unit_test(input_scales_match_dbc_factors),
         cmocka_unit_test(schedule_forces_every_10_health_every_100),
         cmocka_unit_test(schedule_survives_cycle_wrap),
