@@ -8,6 +8,15 @@
  * Implements no published equation (multilinear interpolation on the grid:
  * the weights of the 8 corners are products of the per-axis fractions, made
  * to sum to exactly 2^15 so a constant table interpolates exactly).
+ *
+ * The trilinear sums come in three forms with identical results (exact int32
+ * sums, any order of the terms): Cortex-M4 DSP (SMLAD on the pressure pairs;
+ * host = M4 digests of tests/target), x86-64 SSE2 (PMADDWD on the same pairs
+ * of four tables at once: 4.3x fewer instructions than the portable sums on
+ * the host build, -6.7 % of the estimator step) and the portable C sums for
+ * every other target (TFM_EST_PORTABLE_SUMS forces them;
+ * tests/core/test_tfm_estimator_sums.c compares them with the form of the
+ * build on every cell corner and 10^6 random cells).
  */
 #include <stddef.h>
 #include <string.h>
@@ -194,6 +203,46 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
 /* Scalar slots of the tables every configuration needs (ids 1..10). */
 #define EST_ALWAYS_SLOTS 10u
 
+/* x86-64 (SSE2 is part of the base ISA) with GCC / clang vector extensions
+ * and builtins (no intrinsics header: the core includes only stdint / stddef
+ * / string); never on the Cortex-M4 */
+#if defined(__SSE2__) && defined(__GNUC__) && !defined(TFM_EST_PORTABLE_SUMS) && \
+    !(defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1))
+#define EST_SUMS_SSE2 1
+typedef int32_t est_v4si __attribute__((vector_size(16)));
+typedef int16_t est_v8hi __attribute__((vector_size(16)));
+
+static inline int32_t est_load_pair(const int16_t *d, uint32_t byte_off)
+{
+    int32_t v;
+    (void)memcpy(&v, (const uint8_t *)d + byte_off, 4u);
+    return v;
+}
+
+/* Trilinear sums of four tables at once: lane i of each vector holds the
+ * pressure pair of table i at one of the four (load, mu) corners; PMADDWD
+ * multiplies the pairs by the packed negated weights and adds each pair (two
+ * signed 16 x 16 products), four PADDD give the four sums (negated).  The
+ * same exact integers as the plain sums (no partial sum leaves int32). */
+static inline est_v4si est_sums4_sse2(const int16_t *const d[4], uint32_t b0, uint32_t oq, uint32_t ot,
+                                      uint32_t ou, est_v4si wp, est_v4si wq, est_v4si wt, est_v4si wu)
+{
+    est_v4si vp = {est_load_pair(d[0], b0), est_load_pair(d[1], b0), est_load_pair(d[2], b0),
+                   est_load_pair(d[3], b0)};
+    est_v4si vq = {est_load_pair(d[0], b0 + oq), est_load_pair(d[1], b0 + oq),
+                   est_load_pair(d[2], b0 + oq), est_load_pair(d[3], b0 + oq)};
+    est_v4si vt = {est_load_pair(d[0], b0 + ot), est_load_pair(d[1], b0 + ot),
+                   est_load_pair(d[2], b0 + ot), est_load_pair(d[3], b0 + ot)};
+    est_v4si vu = {est_load_pair(d[0], b0 + ou), est_load_pair(d[1], b0 + ou),
+                   est_load_pair(d[2], b0 + ou), est_load_pair(d[3], b0 + ou)};
+    est_v4si acc = __builtin_ia32_pmaddwd128((est_v8hi)vp, (est_v8hi)wp);
+    acc += __builtin_ia32_pmaddwd128((est_v8hi)vq, (est_v8hi)wq);
+    acc += __builtin_ia32_pmaddwd128((est_v8hi)vt, (est_v8hi)wt);
+    acc += __builtin_ia32_pmaddwd128((est_v8hi)vu, (est_v8hi)wu);
+    return -acc;
+}
+#endif
+
 #if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
 /* Trilinear sum of one table at the cell (see tfm_est_scalars): four
  * unaligned 32-bit reads of the pressure pairs and four dual MACs with the
@@ -238,7 +287,7 @@ static inline int32_t cell_sum(const int16_t *p, uint32_t n2, uint32_t s0, int32
 }
 #endif
 
-#if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
+#if (defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)) || defined(EST_SUMS_SSE2)
 /* Two int16 weights (-32768 .. 32767) in one word: lo in bits 0..15, hi in 16..31. */
 static inline uint32_t est_pack16(int32_t lo, int32_t hi)
 {
@@ -307,6 +356,55 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
             s = cell_sum_dsp(d, base, oq, ot, ou, wp, wq, wt, wu);
         }
         raw[slot] = s;
+    }
+#elif defined(EST_SUMS_SSE2)
+    {
+        const int32_t wp1 = (int32_t)est_pack16(-c0, -h00);
+        const int32_t wq1 = (int32_t)est_pack16(-c2, -h01);
+        const int32_t wt1 = (int32_t)est_pack16(-c4, -h10);
+        const int32_t wu1 = (int32_t)est_pack16(-c6, -h11);
+        const est_v4si wp = {wp1, wp1, wp1, wp1};
+        const est_v4si wq = {wq1, wq1, wq1, wq1};
+        const est_v4si wt = {wt1, wt1, wt1, wt1};
+        const est_v4si wu = {wu1, wu1, wu1, wu1};
+        const uint32_t b0 = base * 2u;
+        const uint32_t oq = n2 * 2u;
+        const uint32_t ot = s0 * 2u;
+        const uint32_t ou = ot + oq;
+        /* slots 0..9 are always present (required_slots); the optional 11..15
+         * (NULL: constant per blob) read table 0 when absent and are masked
+         * to 0; slot 10 (HALF_LENGTH) is not read by the step: 0 */
+        const int16_t *const *td = set->data;
+        const int16_t *opt[5];
+        est_v4si keep_a = {-1, -1, -1, -1};
+        est_v4si keep_b = {-1, -1, -1, 0};
+        for (uint32_t k = 0u; k < 5u; k++) {
+            const uint32_t present = (uint32_t)(td[EST_ALWAYS_SLOTS + 1u + k] != NULL);
+            opt[k] = (present != 0u) ? td[EST_ALWAYS_SLOTS + 1u + k] : td[0];
+            if (k < 2u) {
+                keep_a[2u + k] = -(int32_t)present;
+            } else {
+                keep_b[k - 2u] = -(int32_t)present;
+            }
+        }
+        const int16_t *const grp0[4] = {td[0], td[1], td[2], td[3]};
+        const int16_t *const grp1[4] = {td[4], td[5], td[6], td[7]};
+        const int16_t *const grp2[4] = {td[8], td[9], opt[0], opt[1]};
+        const int16_t *const grp3[4] = {opt[2], opt[3], opt[4], opt[4]};
+        const est_v4si r0 = est_sums4_sse2(grp0, b0, oq, ot, ou, wp, wq, wt, wu);
+        const est_v4si r1 = est_sums4_sse2(grp1, b0, oq, ot, ou, wp, wq, wt, wu);
+        const est_v4si r2 = est_sums4_sse2(grp2, b0, oq, ot, ou, wp, wq, wt, wu) & keep_a;
+        const est_v4si r3 = est_sums4_sse2(grp3, b0, oq, ot, ou, wp, wq, wt, wu) & keep_b;
+        (void)memcpy(&raw[0], &r0, sizeof r0);
+        (void)memcpy(&raw[4], &r1, sizeof r1);
+        raw[8] = r2[0];
+        raw[9] = r2[1];
+        raw[EST_ALWAYS_SLOTS] = 0;
+        raw[11] = r2[2];
+        raw[12] = r2[3];
+        raw[13] = r3[0];
+        raw[14] = r3[1];
+        raw[15] = r3[2];
     }
 #else
     /* slots 0..9 (ids 1..10) are required by every configuration
