@@ -367,7 +367,10 @@ static inline int32_t tfm_est_scalar(const tfm_est_tables_t *set, uint32_t slot,
 }
 
 /** tfm_estimator_slip.c */
-/** atan(t), t Q16.16 (|t| <= 8), rad Q16.16; Abramowitz & Stegun 4.4.49 (|err| <= 1e-5). */
+/** atan(i / 256), i = 0..256, rad Q2.30 (the table of tfm_est_atan_q16). */
+#define TFM_EST_ATAN_TABLE_SIZE 257u
+extern const int32_t tfm_est_atan_table[TFM_EST_ATAN_TABLE_SIZE];
+/** atan(t), t Q16.16 (|t| <= 8), rad Q16.16; table of atan on [0, 1] + linear interpolation (|err| <= 1.2e-6 rad, plus the 2^-16 reciprocal for |t| > 1). */
 int32_t tfm_est_atan_q16(int32_t t_q16);
 /** sin and cos of x (rad Q16.16, |x| <= 0.8) in Q2.30, Taylor series to x^9 / x^10. */
 void tfm_est_sincos_q30(int32_t x_q16, int32_t *sin_q30, int32_t *cos_q30);
