@@ -370,9 +370,13 @@ static inline int32_t tfm_est_scalar(const tfm_est_tables_t *set, uint32_t slot,
 /** atan(i / 256), i = 0..256, rad Q2.30 (the table of tfm_est_atan_q16). */
 #define TFM_EST_ATAN_TABLE_SIZE 257u
 extern const int32_t tfm_est_atan_table[TFM_EST_ATAN_TABLE_SIZE];
+/** sin(i / 256), cos(i / 256), i = 0..256, Q2.30 (tables of tfm_est_sincos_q30). */
+#define TFM_EST_TRIG_TABLE_SIZE 257u
+extern const int32_t tfm_est_sin_table[TFM_EST_TRIG_TABLE_SIZE];
+extern const int32_t tfm_est_cos_table[TFM_EST_TRIG_TABLE_SIZE];
 /** atan(t), t Q16.16 (|t| <= 8), rad Q16.16; table of atan on [0, 1] + linear interpolation (|err| <= 1.2e-6 rad, plus the 2^-16 reciprocal for |t| > 1). */
 int32_t tfm_est_atan_q16(int32_t t_q16);
-/** sin and cos of x (rad Q16.16, |x| <= 0.8) in Q2.30, Taylor series to x^9 / x^10. */
+/** sin and cos of x (rad Q16.16, clamped to |x| <= 1) in Q2.30: tables + linear interpolation (|err| <= 1.9e-6). */
 void tfm_est_sincos_q30(int32_t x_q16, int32_t *sin_q30, int32_t *cos_q30);
 /** sqrt(a^2 + b^2) in the Q format of a and b (saturated). */
 int32_t tfm_est_hypot_q16(int32_t a, int32_t b);
