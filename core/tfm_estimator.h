@@ -241,6 +241,14 @@ typedef struct {
     uint32_t n_sr;            /**< slip axis lengths of the curve tables (0 if absent) */
     uint32_t n_sa;
     uint32_t crc;             /**< CRC-32 of the blob (identifies the calibration) */
+#if defined(__SSE2__) && defined(__GNUC__)
+    /* x86-64 form of the trilinear sums (core/tfm_estimator_tables.c), set by
+     * init: the scalar tables in the order of its four 4-wide groups (slots
+     * 0..9, 11..15, 15 again; slot 10 is never read), an absent table as
+     * table 0, and the lane masks (-1 present, 0 absent: its sum is 0) */
+    const int16_t *sum_data[16];
+    int32_t sum_keep[16];
+#endif
 } tfm_est_tables_t;
 
 /** Relaxation state of one wheel. */

@@ -23,6 +23,11 @@
 
 #include "tfm_estimator_priv.h"
 
+#if defined(__SSE2__) && defined(__GNUC__)
+/* slot of each lane of the x86-64 sums' four groups (tfm_est_tables_t.sum_data) */
+static const uint8_t EST_SUMS_ORDER[16] = {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u, 11u, 12u, 13u, 14u, 15u, 15u};
+#endif
+
 const char *tfm_est_table_name(uint32_t table_id)
 {
     /* block scope (MISRA 8.9), still one const object in .rodata */
@@ -194,6 +199,13 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
                 : INT32_MAX;
         }
         set->crc = blob->crc;
+#if defined(__SSE2__) && defined(__GNUC__)
+        for (uint32_t k = 0u; k < 16u; k++) {
+            const int16_t *d = set->data[EST_SUMS_ORDER[k]];
+            set->sum_data[k] = (d != NULL) ? d : set->data[0];
+            set->sum_keep[k] = (d != NULL) ? -1 : 0;
+        }
+#endif
     } else {
         (void)memset(set, 0, sizeof *set);
     }
@@ -371,30 +383,17 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
         const uint32_t oq = n2 * 2u;
         const uint32_t ot = s0 * 2u;
         const uint32_t ou = ot + oq;
-        /* slots 0..9 are always present (required_slots); the optional 11..15
-         * (NULL: constant per blob) read table 0 when absent and are masked
-         * to 0; slot 10 (HALF_LENGTH) is not read by the step: 0 */
-        const int16_t *const *td = set->data;
-        const int16_t *opt[5];
-        est_v4si keep_a = {-1, -1, -1, -1};
-        est_v4si keep_b = {-1, -1, -1, 0};
-        for (uint32_t k = 0u; k < 5u; k++) {
-            const uint32_t present = (uint32_t)(td[EST_ALWAYS_SLOTS + 1u + k] != NULL);
-            opt[k] = (present != 0u) ? td[EST_ALWAYS_SLOTS + 1u + k] : td[0];
-            if (k < 2u) {
-                keep_a[2u + k] = -(int32_t)present;
-            } else {
-                keep_b[k - 2u] = -(int32_t)present;
-            }
-        }
-        const int16_t *const grp0[4] = {td[0], td[1], td[2], td[3]};
-        const int16_t *const grp1[4] = {td[4], td[5], td[6], td[7]};
-        const int16_t *const grp2[4] = {td[8], td[9], opt[0], opt[1]};
-        const int16_t *const grp3[4] = {opt[2], opt[3], opt[4], opt[4]};
-        const est_v4si r0 = est_sums4_sse2(grp0, b0, oq, ot, ou, wp, wq, wt, wu);
-        const est_v4si r1 = est_sums4_sse2(grp1, b0, oq, ot, ou, wp, wq, wt, wu);
-        const est_v4si r2 = est_sums4_sse2(grp2, b0, oq, ot, ou, wp, wq, wt, wu) & keep_a;
-        const est_v4si r3 = est_sums4_sse2(grp3, b0, oq, ot, ou, wp, wq, wt, wu) & keep_b;
+        /* the tables in group order, absent ones as table 0 with a zero lane
+         * mask (set by init: constant per blob); slot 10 is not read: 0 */
+        const int16_t *const *grp = set->sum_data;
+        est_v4si keep_a;
+        est_v4si keep_b;
+        (void)memcpy(&keep_a, &set->sum_keep[8], sizeof keep_a);
+        (void)memcpy(&keep_b, &set->sum_keep[12], sizeof keep_b);
+        const est_v4si r0 = est_sums4_sse2(&grp[0], b0, oq, ot, ou, wp, wq, wt, wu);
+        const est_v4si r1 = est_sums4_sse2(&grp[4], b0, oq, ot, ou, wp, wq, wt, wu);
+        const est_v4si r2 = est_sums4_sse2(&grp[8], b0, oq, ot, ou, wp, wq, wt, wu) & keep_a;
+        const est_v4si r3 = est_sums4_sse2(&grp[12], b0, oq, ot, ou, wp, wq, wt, wu) & keep_b;
         (void)memcpy(&raw[0], &r0, sizeof r0);
         (void)memcpy(&raw[4], &r1, sizeof r1);
         raw[8] = r2[0];
