@@ -457,25 +457,74 @@ int tfm_hal_candump_open(tfm_hal_candump_reader_t *r, const char *path)
     return 0;
 }
 
+/* The next line of the stream into line[] (TFM_HAL_CANDUMP_READ_MAX + 2
+ * bytes: the characters, its '\n' if any, a NUL).  Returns its length
+ * with the '\n', 0 at the end of the stream, -1 on a read error, -2 for a
+ * line longer than TFM_HAL_CANDUMP_READ_MAX (consumed up to and including
+ * its newline).  Blocks of r->buf are filled by fread; lines found by memchr
+ * (fgets + strlen per line cost the host replay about 2 % of its time). */
+static long read_line(tfm_hal_candump_reader_t *r, char line[TFM_HAL_CANDUMP_READ_MAX + 2u])
+{
+    size_t n = 0u;
+    int too_long = 0;
+    for (;;) {
+        if (r->pos >= r->end) {
+            if (r->eof) {
+                break;
+            }
+            const size_t got = fread(r->buf, 1u, sizeof r->buf, r->fp);
+            r->pos = 0u;
+            r->end = got;
+            if (got == 0u) {
+                if (ferror(r->fp)) {
+                    return -1;
+                }
+                r->eof = 1;
+                break;
+            }
+        }
+        const char *s = &r->buf[r->pos];
+        const size_t avail = r->end - r->pos;
+        const char *nl = memchr(s, '\n', avail);
+        const size_t take = (nl != NULL) ? (size_t)(nl - s) + 1u : avail;
+        const size_t chars = (nl != NULL) ? take - 1u : take; /* without the newline */
+        if (too_long || n + chars > TFM_HAL_CANDUMP_READ_MAX) {
+            too_long = 1;
+        } else {
+            memcpy(&line[n], s, take);
+            n += take;
+        }
+        r->pos += take;
+        if (nl != NULL) {
+            break;
+        }
+    }
+    if (too_long) {
+        return -2;
+    }
+    line[n] = '\0';
+    return (long)n;
+}
+
 int tfm_hal_candump_next(tfm_hal_candump_reader_t *r, tfm_hal_candump_rec_t *rec)
 {
     if (r == NULL || r->fp == NULL) {
         return -1;
     }
-    char line[1024];
+    char line[TFM_HAL_CANDUMP_READ_MAX + 2u];
     for (;;) {
-        if (fgets(line, sizeof line, r->fp) == NULL) {
-            if (ferror(r->fp)) {
-                (void)snprintf(r->err, sizeof r->err, "%s:%lu: read error", r->path, r->line + 1u);
-                return -1;
-            }
+        const long n = read_line(r, line);
+        if (n == 0) {
             return 0;
         }
+        if (n == -1) {
+            (void)snprintf(r->err, sizeof r->err, "%s:%lu: read error", r->path, r->line + 1u);
+            return -1;
+        }
         r->line++;
-        size_t n = strlen(line);
-        if (n == sizeof line - 1u && line[n - 1u] != '\n' && !feof(r->fp)) {
-            (void)snprintf(r->err, sizeof r->err, "%s:%lu: line longer than %zu characters",
-                           r->path, r->line, sizeof line - 2u);
+        if (n == -2) {
+            (void)snprintf(r->err, sizeof r->err, "%s:%lu: line longer than %u characters",
+                           r->path, r->line, TFM_HAL_CANDUMP_READ_MAX);
             return -1;
         }
         char why[200];

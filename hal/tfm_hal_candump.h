@@ -65,17 +65,29 @@ int tfm_hal_candump_format(const tfm_hal_candump_rec_t *rec, char *buf, size_t b
 /** Write one record and a newline. 0 or -1. */
 int tfm_hal_candump_write(FILE *fp, const tfm_hal_candump_rec_t *rec);
 
+/** Longest line the reader takes (characters before the newline). */
+#define TFM_HAL_CANDUMP_READ_MAX 1022u
+
+/** A log being read.  The reader reads the stream in blocks of its own
+ *  (fread into buf) and splits lines with memchr: a zeroed struct with fp set
+ *  is a valid reader (how a caller reads from its own stream). */
 typedef struct {
     FILE *fp;
     int owns_fp;
     char path[256];
     unsigned long line;        /**< number of the last line read */
     char err[512];             /**< "path:line: what" after a -1 */
+    size_t pos;                /**< next unread byte of buf */
+    size_t end;                /**< bytes of buf filled */
+    int eof;                   /**< fread found the end of the stream */
+    char buf[65536];
 } tfm_hal_candump_reader_t;
 
 /** Open a log for reading ("-" = stdin). 0, or -1 with err set. */
 int tfm_hal_candump_open(tfm_hal_candump_reader_t *r, const char *path);
-/** Next record: 1 = got one, 0 = end of file, -1 = error (err set). */
+/** Next record: 1 = got one, 0 = end of file, -1 = error (err set): a
+ *  malformed line, a line longer than TFM_HAL_CANDUMP_READ_MAX characters
+ *  (skipped whole: the next call reads the line after it) or a read error. */
 int tfm_hal_candump_next(tfm_hal_candump_reader_t *r, tfm_hal_candump_rec_t *rec);
 void tfm_hal_candump_close(tfm_hal_candump_reader_t *r);
 

@@ -338,6 +338,62 @@ static void reader_names_file_and_line(void **state)
     assert_string_equal(rd.err, "/nonexistent/x.log:0: cannot open: No such file or directory");
 }
 
+/* The reader's own blocks: lines across the 64 KB block boundaries, a last
+ * line without a newline, a line of exactly TFM_HAL_CANDUMP_READ_MAX
+ * characters (taken) and one of one more (an error naming it, consumed
+ * whole: the next call reads the line after it). */
+static void reader_blocks_and_long_lines(void **state)
+{
+    (void)state;
+    const size_t n_lines = 5000u; /* 5000 x 28 bytes: 140 KB, three blocks */
+    char *text = malloc(n_lines * 32u + 4u * (TFM_HAL_CANDUMP_READ_MAX + 64u));
+    assert_non_null(text);
+    size_t len = 0u;
+    for (size_t i = 0; i < n_lines; i++) {
+        len += (size_t)sprintf(&text[len], "(%zu.%06zu) can0 1%02zX#%02zX\n", 100u + i / 1000u,
+                               (i % 1000u) * 1000u, i % 256u, (i * 7u) % 256u);
+    }
+    /* a comment line of exactly READ_MAX characters, then one of READ_MAX + 1 */
+    text[len++] = '#';
+    memset(&text[len], 'x', TFM_HAL_CANDUMP_READ_MAX - 1u);
+    len += TFM_HAL_CANDUMP_READ_MAX - 1u;
+    text[len++] = '\n';
+    text[len++] = '#';
+    memset(&text[len], 'y', TFM_HAL_CANDUMP_READ_MAX);
+    len += TFM_HAL_CANDUMP_READ_MAX;
+    text[len++] = '\n';
+    len += (size_t)sprintf(&text[len], "(200.000000) can0 0A0#AB"); /* no final newline */
+    text[len] = '\0';
+    char *path = write_tmp(text);
+    free(text);
+    static tfm_hal_candump_reader_t rd;
+    tfm_hal_candump_rec_t r;
+    assert_int_equal(tfm_hal_candump_open(&rd, path), 0);
+    for (size_t i = 0; i < n_lines; i++) {
+        assert_int_equal(tfm_hal_candump_next(&rd, &r), 1);
+        assert_int_equal(r.frame.id, 0x100u + (uint32_t)(i % 256u));
+        assert_int_equal(r.frame.len, 1);
+        assert_int_equal(r.frame.data[0], (uint8_t)((i * 7u) % 256u));
+        assert_int_equal(r.sec, 100u + i / 1000u);
+        assert_int_equal(r.nsec, (uint32_t)((i % 1000u) * 1000000u));
+    }
+    /* the READ_MAX comment is skipped, the longer one is refused by line number */
+    assert_int_equal(tfm_hal_candump_next(&rd, &r), -1);
+    char want[600];
+    snprintf(want, sizeof want, "%s:%zu: line longer than %u characters", path, n_lines + 2u,
+             TFM_HAL_CANDUMP_READ_MAX);
+    assert_string_equal(rd.err, want);
+    /* continuing: the line after it, though it has no newline */
+    assert_int_equal(tfm_hal_candump_next(&rd, &r), 1);
+    assert_int_equal(r.frame.id, 0xA0u);
+    assert_int_equal(r.frame.data[0], 0xABu);
+    assert_int_equal(rd.line, n_lines + 3u);
+    assert_int_equal(tfm_hal_candump_next(&rd, &r), 0);
+    assert_int_equal(tfm_hal_candump_next(&rd, &r), 0);
+    tfm_hal_candump_close(&rd);
+    unlink(path);
+}
+
 static void writer_then_reader(void **state)
 {
     (void)state;
@@ -388,6 +444,7 @@ int main(void)
         cmocka_unit_test(malformed_lines),
         cmocka_unit_test(fast_path_equals_general),
         cmocka_unit_test(reader_names_file_and_line),
+        cmocka_unit_test(reader_blocks_and_long_lines),
         cmocka_unit_test(writer_then_reader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
