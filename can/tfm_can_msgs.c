@@ -4103,6 +4103,215 @@ int tfm_can_health_faults_range_errors_is_in_range(uint8_t raw)
     return tfm_can_signal_in_range(&tfm_can_health_faults_signals[7], (int64_t)raw);
 }
 
+static uint32_t range_errors_wheel_speed_front(const uint8_t *data)
+{
+    tfm_can_wheel_speed_front_t m;
+    (void)tfm_can_wheel_speed_front_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.omega_fl < -30000) ? 1u : 0u) | (((int32_t)m.omega_fl > 30000) ? 1u : 0u);
+    errors += (((int32_t)m.omega_fr < -30000) ? 1u : 0u) | (((int32_t)m.omega_fr > 30000) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_wheel_speed_rear(const uint8_t *data)
+{
+    tfm_can_wheel_speed_rear_t m;
+    (void)tfm_can_wheel_speed_rear_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.omega_rl < -30000) ? 1u : 0u) | (((int32_t)m.omega_rl > 30000) ? 1u : 0u);
+    errors += (((int32_t)m.omega_rr < -30000) ? 1u : 0u) | (((int32_t)m.omega_rr > 30000) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_vehicle_motion(const uint8_t *data)
+{
+    tfm_can_vehicle_motion_t m;
+    (void)tfm_can_vehicle_motion_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.vehicle_speed < -3000) ? 1u : 0u) | (((int32_t)m.vehicle_speed > 10000) ? 1u : 0u);
+    errors += (((int32_t)m.yaw_rate < -30000) ? 1u : 0u) | (((int32_t)m.yaw_rate > 30000) ? 1u : 0u);
+    errors += (((int32_t)m.steer_angle < -10000) ? 1u : 0u) | (((int32_t)m.steer_angle > 10000) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_accel(const uint8_t *data)
+{
+    tfm_can_accel_t m;
+    (void)tfm_can_accel_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.long_accel < -2000) ? 1u : 0u) | (((int32_t)m.long_accel > 2000) ? 1u : 0u);
+    errors += (((int32_t)m.lat_accel < -2000) ? 1u : 0u) | (((int32_t)m.lat_accel > 2000) ? 1u : 0u);
+    errors += (((int32_t)m.lat_speed < -20000) ? 1u : 0u) | (((int32_t)m.lat_speed > 20000) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_wheel_loads(const uint8_t *data)
+{
+    tfm_can_wheel_loads_t m;
+    (void)tfm_can_wheel_loads_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fz_fl > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fz_fr > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fz_rl > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fz_rr > 4000) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_road_tire(const uint8_t *data)
+{
+    tfm_can_road_tire_t m;
+    (void)tfm_can_road_tire_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.mu_road > 150) ? 1u : 0u);
+    errors += (((int32_t)m.pressure_fl > 1000) ? 1u : 0u);
+    errors += (((int32_t)m.pressure_fr > 1000) ? 1u : 0u);
+    errors += (((int32_t)m.pressure_rl > 1000) ? 1u : 0u);
+    errors += (((int32_t)m.pressure_rr > 1000) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_road_mu_wheels(const uint8_t *data)
+{
+    tfm_can_road_mu_wheels_t m;
+    (void)tfm_can_road_mu_wheels_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.mu_fl > 1000) ? 1u : 0u);
+    errors += (((int32_t)m.mu_fr > 1000) ? 1u : 0u);
+    errors += (((int32_t)m.mu_rl > 1000) ? 1u : 0u);
+    errors += (((int32_t)m.mu_rr > 1000) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_forces_fl(const uint8_t *data)
+{
+    tfm_can_forces_fl_t m;
+    (void)tfm_can_forces_fl_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx < -8000) ? 1u : 0u) | (((int32_t)m.fx > 8000) ? 1u : 0u);
+    errors += (((int32_t)m.fy < -8000) ? 1u : 0u) | (((int32_t)m.fy > 8000) ? 1u : 0u);
+    errors += (((int32_t)m.mz < -2000) ? 1u : 0u) | (((int32_t)m.mz > 2000) ? 1u : 0u);
+    errors += (((int32_t)m.utilization > 250) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_forces_fr(const uint8_t *data)
+{
+    tfm_can_forces_fr_t m;
+    (void)tfm_can_forces_fr_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx < -8000) ? 1u : 0u) | (((int32_t)m.fx > 8000) ? 1u : 0u);
+    errors += (((int32_t)m.fy < -8000) ? 1u : 0u) | (((int32_t)m.fy > 8000) ? 1u : 0u);
+    errors += (((int32_t)m.mz < -2000) ? 1u : 0u) | (((int32_t)m.mz > 2000) ? 1u : 0u);
+    errors += (((int32_t)m.utilization > 250) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_forces_rl(const uint8_t *data)
+{
+    tfm_can_forces_rl_t m;
+    (void)tfm_can_forces_rl_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx < -8000) ? 1u : 0u) | (((int32_t)m.fx > 8000) ? 1u : 0u);
+    errors += (((int32_t)m.fy < -8000) ? 1u : 0u) | (((int32_t)m.fy > 8000) ? 1u : 0u);
+    errors += (((int32_t)m.mz < -2000) ? 1u : 0u) | (((int32_t)m.mz > 2000) ? 1u : 0u);
+    errors += (((int32_t)m.utilization > 250) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_forces_rr(const uint8_t *data)
+{
+    tfm_can_forces_rr_t m;
+    (void)tfm_can_forces_rr_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx < -8000) ? 1u : 0u) | (((int32_t)m.fx > 8000) ? 1u : 0u);
+    errors += (((int32_t)m.fy < -8000) ? 1u : 0u) | (((int32_t)m.fy > 8000) ? 1u : 0u);
+    errors += (((int32_t)m.mz < -2000) ? 1u : 0u) | (((int32_t)m.mz > 2000) ? 1u : 0u);
+    errors += (((int32_t)m.utilization > 250) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_limits_fl(const uint8_t *data)
+{
+    tfm_can_limits_fl_t m;
+    (void)tfm_can_limits_fl_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx_max_brake > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fy_max > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.slip_peak_brake > 250) ? 1u : 0u);
+    errors += (((int32_t)m.slip_peak_drive > 250) ? 1u : 0u);
+    errors += (((int32_t)m.alpha_peak > 250) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_limits_fr(const uint8_t *data)
+{
+    tfm_can_limits_fr_t m;
+    (void)tfm_can_limits_fr_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx_max_brake > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fy_max > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.slip_peak_brake > 250) ? 1u : 0u);
+    errors += (((int32_t)m.slip_peak_drive > 250) ? 1u : 0u);
+    errors += (((int32_t)m.alpha_peak > 250) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_limits_rl(const uint8_t *data)
+{
+    tfm_can_limits_rl_t m;
+    (void)tfm_can_limits_rl_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx_max_brake > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fy_max > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.slip_peak_brake > 250) ? 1u : 0u);
+    errors += (((int32_t)m.slip_peak_drive > 250) ? 1u : 0u);
+    errors += (((int32_t)m.alpha_peak > 250) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_limits_rr(const uint8_t *data)
+{
+    tfm_can_limits_rr_t m;
+    (void)tfm_can_limits_rr_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx_max_brake > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fy_max > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.slip_peak_brake > 250) ? 1u : 0u);
+    errors += (((int32_t)m.slip_peak_drive > 250) ? 1u : 0u);
+    errors += (((int32_t)m.alpha_peak > 250) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_drive_limits(const uint8_t *data)
+{
+    tfm_can_drive_limits_t m;
+    (void)tfm_can_drive_limits_unpack(&m, data, 8u);
+    uint32_t errors = 0u;
+    errors += (((int32_t)m.fx_max_drive_fl > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fx_max_drive_fr > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fx_max_drive_rl > 4000) ? 1u : 0u);
+    errors += (((int32_t)m.fx_max_drive_rr > 4000) ? 1u : 0u);
+    return errors;
+}
+
+static uint32_t range_errors_health(const uint8_t *data)
+{
+    (void)data;
+    return 0u;
+}
+
+static uint32_t range_errors_health_calib(const uint8_t *data)
+{
+    (void)data;
+    return 0u;
+}
+
+static uint32_t range_errors_health_faults(const uint8_t *data)
+{
+    (void)data;
+    return 0u;
+}
+
 const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT] = {
     { "TFM_WheelSpeedFront", 0x0A0u, 8u, 0u, 10u, 0x10A0u, 6u, 0, 1, 1u, "ESC", tfm_can_wheel_speed_front_signals },
     { "TFM_WheelSpeedRear", 0x0A1u, 8u, 0u, 10u, 0x10A1u, 6u, 0, 1, 1u, "ESC", tfm_can_wheel_speed_rear_signals },
@@ -4124,3 +4333,69 @@ const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT] = {
     { "TFM_HealthCalib", 0x301u, 8u, 0u, 100u, 0x1301u, 5u, 0, 1, 0u, "TFM", tfm_can_health_calib_signals },
     { "TFM_HealthFaults", 0x302u, 8u, 0u, 100u, 0x1302u, 8u, 0, 1, 0u, "TFM", tfm_can_health_faults_signals },
 };
+
+uint32_t tfm_can_msgs_range_errors(const tfm_can_message_t *msg, const uint8_t *data)
+{
+    if ((msg == NULL) || (data == NULL)) {
+        return 1u;
+    }
+    /* which descriptor is fixed per receive slot, never by the data */
+    if (msg == &tfm_can_messages[0]) {
+        return range_errors_wheel_speed_front(data);
+    }
+    if (msg == &tfm_can_messages[1]) {
+        return range_errors_wheel_speed_rear(data);
+    }
+    if (msg == &tfm_can_messages[2]) {
+        return range_errors_vehicle_motion(data);
+    }
+    if (msg == &tfm_can_messages[3]) {
+        return range_errors_accel(data);
+    }
+    if (msg == &tfm_can_messages[4]) {
+        return range_errors_wheel_loads(data);
+    }
+    if (msg == &tfm_can_messages[5]) {
+        return range_errors_road_tire(data);
+    }
+    if (msg == &tfm_can_messages[6]) {
+        return range_errors_road_mu_wheels(data);
+    }
+    if (msg == &tfm_can_messages[7]) {
+        return range_errors_forces_fl(data);
+    }
+    if (msg == &tfm_can_messages[8]) {
+        return range_errors_forces_fr(data);
+    }
+    if (msg == &tfm_can_messages[9]) {
+        return range_errors_forces_rl(data);
+    }
+    if (msg == &tfm_can_messages[10]) {
+        return range_errors_forces_rr(data);
+    }
+    if (msg == &tfm_can_messages[11]) {
+        return range_errors_limits_fl(data);
+    }
+    if (msg == &tfm_can_messages[12]) {
+        return range_errors_limits_fr(data);
+    }
+    if (msg == &tfm_can_messages[13]) {
+        return range_errors_limits_rl(data);
+    }
+    if (msg == &tfm_can_messages[14]) {
+        return range_errors_limits_rr(data);
+    }
+    if (msg == &tfm_can_messages[15]) {
+        return range_errors_drive_limits(data);
+    }
+    if (msg == &tfm_can_messages[16]) {
+        return range_errors_health(data);
+    }
+    if (msg == &tfm_can_messages[17]) {
+        return range_errors_health_calib(data);
+    }
+    if (msg == &tfm_can_messages[18]) {
+        return range_errors_health_faults(data);
+    }
+    return tfm_can_message_range_errors(msg, data);
+}

@@ -189,7 +189,7 @@ tfm_can_rx_result_t tfm_can_rx_frame(tfm_can_rx_t *rx, const tfm_can_frame_t *fr
         inc16(&rx->total.lost, delta - 1u);
     }
     /* 5. every signal inside its DBC range (decoded from the temporary) */
-    if ((e->desc != NULL) && (tfm_can_message_range_errors(e->desc, frame->data) != 0u)) {
+    if ((e->desc != NULL) && (tfm_can_msgs_range_errors(e->desc, frame->data) != 0u)) {
         return reject(rx, i, TFM_CAN_RX_REJECT_RANGE);
     }
     /* 6. commit */

@@ -19,6 +19,8 @@
  *        delta > max_counter_delta                   -> REJECT_JUMP and
  *                                                        reference := c (resync)
  *   5. desc != NULL and a signal outside its DBC range -> REJECT_RANGE
+ *      (tfm_can_msgs_range_errors: the generated check with the message's
+ *      constants for the table's descriptors, the descriptor loop otherwise)
  *      (the counter reference still advances: the frame was genuine)
  *   6. otherwise ACCEPTED: the payload is committed (copied into the slot).
  * The payload is only read in place from the received frame (a temporary)

@@ -324,6 +324,57 @@ static void test_generated_encode_equals_descriptor(void **state)
     }
 }
 
+/* tfm_can_msgs_range_errors (generated, the message's constants) counts what
+ * the descriptor loop tfm_can_message_range_errors counts, for every message:
+ * all-zero / all-one payloads, each signal alone at raw_min - 1, raw_min,
+ * raw_max, raw_max + 1 (where its field holds them) in a mid-range frame, and
+ * 10^5 random payloads; a descriptor outside the table takes the loop. */
+static void range_errors_equal_descriptor_loop(void **state)
+{
+    (void)state;
+    uint64_t seed = 0x52414E47u;
+    for (uint32_t mi = 0; mi < TFM_CAN_MESSAGE_COUNT; mi++) {
+        const tfm_can_message_t *m = &tfm_can_messages[mi];
+        uint8_t d[8];
+        memset(d, 0x00, sizeof d);
+        assert_int_equal(tfm_can_msgs_range_errors(m, d), tfm_can_message_range_errors(m, d));
+        memset(d, 0xFF, sizeof d);
+        assert_int_equal(tfm_can_msgs_range_errors(m, d), tfm_can_message_range_errors(m, d));
+        uint8_t mid[8];
+        memset(mid, 0, sizeof mid);
+        for (uint32_t si = 0; si < m->signal_count; si++) {
+            const tfm_can_signal_t *sg = &m->signals[si];
+            tfm_can_signal_put(mid, sg, sg->raw_min + (sg->raw_max - sg->raw_min) / 2);
+        }
+        assert_int_equal(tfm_can_message_range_errors(m, mid), 0u);
+        for (uint32_t si = 0; si < m->signal_count; si++) {
+            const tfm_can_signal_t *sg = &m->signals[si];
+            const int64_t probes[4] = { sg->raw_min - 1, sg->raw_min, sg->raw_max, sg->raw_max + 1 };
+            for (size_t k = 0; k < 4u; k++) {
+                memcpy(d, mid, sizeof d);
+                tfm_can_signal_put(d, sg, probes[k]);
+                assert_int_equal(tfm_can_msgs_range_errors(m, d), tfm_can_message_range_errors(m, d));
+            }
+        }
+        for (int k = 0; k < 100000; k++) {
+            const uint64_t u = lcg_next(&seed) ^ (lcg_next(&seed) << 21);
+            memcpy(d, &u, sizeof d);
+            const uint32_t want = tfm_can_message_range_errors(m, d);
+            if (tfm_can_msgs_range_errors(m, d) != want) {
+                fail_msg("%s: generated range check %u, descriptor loop %u", m->name,
+                         tfm_can_msgs_range_errors(m, d), want);
+            }
+        }
+    }
+    /* a copy of a descriptor is not one of the table's: the loop, same count */
+    const tfm_can_message_t copy = tfm_can_messages[0];
+    uint8_t bad[8] = {0u, 0u, 0u, 0x80u, 0u, 0x80u, 0u, 0u};
+    assert_int_equal(tfm_can_msgs_range_errors(&copy, bad), tfm_can_message_range_errors(&copy, bad));
+    assert_true(tfm_can_msgs_range_errors(&copy, bad) > 0u);
+    assert_int_equal(tfm_can_msgs_range_errors(NULL, bad), 1u);
+    assert_int_equal(tfm_can_msgs_range_errors(&copy, NULL), 1u);
+}
+
 /* ---- per message --------------------------------------------------------- */
 enum { PAT_MIN = 0, PAT_MAX = 1, PAT_MID = 2, PAT_ALT = 3 };
 
@@ -421,6 +472,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_signal),
         cmocka_unit_test(test_generated_encode_equals_descriptor),
+        cmocka_unit_test(range_errors_equal_descriptor_loop),
         TFM_CAN_MESSAGE_LIST(MSG_ENTRY)
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
