@@ -248,6 +248,11 @@ typedef struct {
      * table 0, and the lane masks (-1 present, 0 absent: its sum is 0) */
     const int16_t *sum_data[16];
     int32_t sum_keep[16];
+    /* and the scalar tables' conversion to Q16.16, est_rsh32(raw, r) with
+     * r = 15 - shift: (raw + sum_round) >> sum_rsh, minus sum_bias */
+    uint32_t sum_round[16];   /**< 2^31 + 2^(r-1) (2^31 for r = 0) */
+    uint32_t sum_bias[16];    /**< 2^31 >> r */
+    uint8_t sum_rsh[16];      /**< r */
 #endif
 } tfm_est_tables_t;
 

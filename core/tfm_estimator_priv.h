@@ -362,8 +362,16 @@ static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slo
 static inline int32_t tfm_est_scalar(const tfm_est_tables_t *set, uint32_t slot,
                                      const int32_t *raw)
 {
+#if defined(__SSE2__) && defined(__GNUC__)
+    /* x86-64: est_rsh32(raw, 15 - shift) with its per-table constants from
+     * init (a variable shift's count and masks cost x86 about ten
+     * instructions per table; tests/core/test_tfm_estimator_sums.c) */
+    uint32_t v = (((uint32_t)raw[slot] + set->sum_round[slot]) >> set->sum_rsh[slot]) - set->sum_bias[slot];
+    return (int32_t)v;
+#else
     int32_t r = 15 - (int32_t)set->shift[slot];
     return est_rsh32(raw[slot], (uint32_t)r);
+#endif
 }
 
 /** tfm_estimator_slip.c */

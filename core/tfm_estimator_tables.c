@@ -205,6 +205,12 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
             set->sum_data[k] = (d != NULL) ? d : set->data[0];
             set->sum_keep[k] = (d != NULL) ? -1 : 0;
         }
+        for (uint32_t slot = 0u; slot < 16u; slot++) {
+            const uint32_t r = (uint32_t)(15 - (int32_t)set->shift[slot]) & 31u;
+            set->sum_rsh[slot] = (uint8_t)r;
+            set->sum_round[slot] = 0x80000000u + ((1u << r) >> 1);
+            set->sum_bias[slot] = 0x80000000u >> r;
+        }
 #endif
     } else {
         (void)memset(set, 0, sizeof *set);

@@ -9,7 +9,8 @@
  * built-in table sets, in configurations where the optional tables (relaxation
  * lengths, rolling radius) are present and absent (absent slots must be 0),
  * at every cell corner and edge fraction and at 10^6 pseudo-random cells and
- * fractions (fixed seed). */
+ * fractions (fixed seed); and the x86-64 conversion of a sum to Q16.16
+ * (tfm_est_scalar with constants from init) equals est_rsh32 for every slot. */
 /* the portable form, renamed (the library's tfm_est_scalars is the one under
  * test); before cmocka.h, whose fail() macro the source's own fail() would hit */
 #define TFM_EST_PORTABLE_SUMS 1
@@ -98,6 +99,30 @@ static void check_set(const tfm_blob_t *blob, const tfm_est_config_t *cfg, uint3
     for (long i = 0; i < N_RANDOM; i++) {
         check_cell(set, rnd32() % (nl - 1u), rnd32() % 65537u, rnd32() % (nm - 1u), rnd32() % 65537u,
                    rnd32() % (np - 1u), rnd32() % 65537u, &absent_seen);
+    }
+    /* the conversion of every slot's sum to Q16.16 (x86-64: constants from
+     * init) is est_rsh32(raw, 15 - shift): sums of the range |raw| <= 2^30,
+     * the edges and every value around each rounding step of small sums */
+    for (uint32_t slot = 0; slot < EST_SCALAR_SLOTS; slot++) {
+        const uint32_t r = (uint32_t)(15 - (int32_t)set->shift[slot]);
+        int32_t rawv[EST_SCALAR_SLOTS];
+        for (long i = -70000; i < 200000; i++) {
+            int32_t x;
+            if (i < 70000) {
+                x = (int32_t)i;
+            } else if (i < 70010) {
+                static const int32_t edge[10] = {1 << 30, -(1 << 30), (1 << 30) - 1, -(1 << 30) + 1, 0,
+                                                 1, -1, 32767, -32768, 16384};
+                x = edge[i - 70000];
+            } else {
+                x = (int32_t)(rnd32() % (2u * (1u << 30) + 1u)) - (1 << 30);
+            }
+            rawv[slot] = x;
+            if (tfm_est_scalar(set, slot, rawv) != est_rsh32(x, r)) {
+                fail_msg("slot %u: tfm_est_scalar(%d) = %d, est_rsh32(.., %u) = %d", slot, x,
+                         tfm_est_scalar(set, slot, rawv), r, est_rsh32(x, r));
+            }
+        }
     }
     /* the configuration's absent tables are the ones expected (slot 10,
      * HALF_LENGTH, is never read by the step and always 0) */
