@@ -236,11 +236,11 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     tfm_prelookup_t pm;
     tfm_prelookup_t pp;
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_LOAD],
-                       est_shift_cal(fz, set->axis_shift[TFM_EST_AXIS_LOAD]), &pl);
+                       est_shift_axis(set, TFM_EST_AXIS_LOAD, fz), &pl);
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_MU],
-                       est_shift_cal(mu_road, set->axis_shift[TFM_EST_AXIS_MU]), &pm);
+                       est_shift_axis(set, TFM_EST_AXIS_MU, mu_road), &pm);
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_PRESSURE],
-                       est_shift_cal(press, set->axis_shift[TFM_EST_AXIS_PRESSURE]), &pp);
+                       est_shift_axis(set, TFM_EST_AXIS_PRESSURE, press), &pp);
     status |= (uint32_t)TFM_ST_TABLE_EDGE &
               (0u - (uint32_t)((pl.clamped | pm.clamped | pp.clamped) != 0u));
     tfm_est_scalars(set, &pl, &pm, &pp, raw);

@@ -253,6 +253,18 @@ typedef struct {
     uint32_t sum_round[16];   /**< 2^31 + 2^(r-1) (2^31 for r = 0) */
     uint32_t sum_bias[16];    /**< 2^31 >> r */
     uint8_t sum_rsh[16];      /**< r */
+    /* and the inputs' shift onto the load, mu and pressure axes,
+     * est_shift_cal(x, axis_shift): for a shift >= 0 the clamp [in_lo,
+     * in_hi], the left shift in_l and the fill in_low of a clamped high x;
+     * for a shift < 0 the rounding right shift as for the sums */
+    int32_t in_lo[3];
+    int32_t in_hi[3];
+    uint32_t in_low[3];
+    uint32_t in_round[3];
+    uint32_t in_bias[3];
+    uint8_t in_l[3];
+    uint8_t in_rsh[3];
+    uint8_t in_left[3];       /**< 1: shift >= 0 */
 #endif
 } tfm_est_tables_t;
 

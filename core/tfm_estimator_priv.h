@@ -191,6 +191,25 @@ static inline int32_t est_shift_cal(int32_t x, int32_t sh)
     return v;
 }
 
+/** est_shift_cal(x, set->axis_shift[a]) for the input of scalar axis a
+ *  (load, mu, pressure); x86-64 with the axis's constants from init (the
+ *  same value: tests/core/test_tfm_estimator_sums.c). */
+static inline int32_t est_shift_axis(const tfm_est_tables_t *set, uint32_t a, int32_t x)
+{
+#if defined(__SSE2__) && defined(__GNUC__)
+    uint32_t u;
+    if (set->in_left[a] != 0u) {
+        uint32_t fill = (0u - (uint32_t)(x > set->in_hi[a])) & set->in_low[a];
+        u = ((uint32_t)est_clamp(x, set->in_lo[a], set->in_hi[a]) << set->in_l[a]) | fill;
+    } else {
+        u = (((uint32_t)x + set->in_round[a]) >> set->in_rsh[a]) - set->in_bias[a];
+    }
+    return (int32_t)u;
+#else
+    return est_shift_cal(x, set->axis_shift[a]);
+#endif
+}
+
 /** x * 2^sh (sh > 0, saturated) or round(x / 2^-sh) (sh < 0); sh in -31..31,
  *  |x| <= 2^30, without a branch. */
 static inline int32_t est_shift(int32_t x, int32_t sh)

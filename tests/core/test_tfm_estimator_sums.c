@@ -10,7 +10,8 @@
  * lengths, rolling radius) are present and absent (absent slots must be 0),
  * at every cell corner and edge fraction and at 10^6 pseudo-random cells and
  * fractions (fixed seed); and the x86-64 conversion of a sum to Q16.16
- * (tfm_est_scalar with constants from init) equals est_rsh32 for every slot. */
+ * (tfm_est_scalar with constants from init) equals est_rsh32 for every slot,
+ * and the input shift onto the axes (est_shift_axis) equals est_shift_cal. */
 /* the portable form, renamed (the library's tfm_est_scalars is the one under
  * test); before cmocka.h, whose fail() macro the source's own fail() would hit */
 #define TFM_EST_PORTABLE_SUMS 1
@@ -43,6 +44,7 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
 #endif
 
 static uint64_t g_lcg = 0x5EED5u;
+static uint32_t g_shifts_seen = 0u;
 static uint32_t rnd32(void)
 {
     g_lcg = (g_lcg * 6364136223846793005ull) + 1442695040888963407ull;
@@ -75,7 +77,8 @@ static void check_cell(const tfm_est_tables_t *set, uint32_t il, uint32_t fl, ui
     }
 }
 
-static void check_set(const tfm_blob_t *blob, const tfm_est_config_t *cfg, uint32_t expect_absent)
+static void check_set(const tfm_blob_t *blob, const tfm_est_config_t *cfg, uint32_t expect_absent,
+                      uint32_t *shifts_seen)
 {
     static tfm_est_t est;
     tfm_est_detail_t d;
@@ -124,6 +127,29 @@ static void check_set(const tfm_blob_t *blob, const tfm_est_config_t *cfg, uint3
             }
         }
     }
+    /* the inputs' shift onto the scalar axes (x86-64: constants from init)
+     * is est_shift_cal with the axis's shift, for every x of 18 bits, the
+     * int32 edges and 10^5 random values */
+    for (uint32_t a = 0; a < 3u; a++) {
+        for (long i = -(1L << 17); i < (1L << 17) + 100010L; i++) {
+            int32_t x;
+            if (i < (1L << 17)) {
+                x = (int32_t)i;
+            } else if (i < (1L << 17) + 10L) {
+                static const int32_t edge[10] = {INT32_MIN, INT32_MIN + 1, INT32_MAX, INT32_MAX - 1,
+                                                 1 << 30, -(1 << 30), 1 << 24, -(1 << 24), 0x7FFF0000, 0};
+                x = edge[i - (1L << 17)];
+            } else {
+                x = (int32_t)rnd32();
+            }
+            if (est_shift_axis(set, a, x) != est_shift_cal(x, set->axis_shift[a])) {
+                fail_msg("axis %u (shift %d): est_shift_axis(%d) = %d, est_shift_cal %d", a,
+                         set->axis_shift[a], x, est_shift_axis(set, a, x),
+                         est_shift_cal(x, set->axis_shift[a]));
+            }
+        }
+        *shifts_seen |= (set->axis_shift[a] >= 0) ? 1u : 2u;
+    }
     /* the configuration's absent tables are the ones expected (slot 10,
      * HALF_LENGTH, is never read by the step and always 0) */
     assert_int_equal(absent_seen & expect_absent, expect_absent);
@@ -141,13 +167,13 @@ static void sums_equal_on_synthetic_tables(void **state)
     tfm_est_config_t cfg;
     tfm_est_default_config(&cfg);
     /* relaxation off: the relaxation-length tables absent */
-    check_set(&blob, &cfg, SLOT_BIT(TFM_TABLE_RELAX_X) | SLOT_BIT(TFM_TABLE_RELAX_Y));
+    check_set(&blob, &cfg, SLOT_BIT(TFM_TABLE_RELAX_X) | SLOT_BIT(TFM_TABLE_RELAX_Y), &g_shifts_seen);
     /* relaxation on and configured radii: the radius table absent */
     cfg.relaxation = 1u;
     for (uint32_t w = 0; w < TFM_EST_WHEELS; w++) {
         cfg.rolling_radius_q28[w] = 84557005; /* 0.315 m */
     }
-    check_set(&blob, &cfg, SLOT_BIT(TFM_TABLE_ROLLING_RADIUS));
+    check_set(&blob, &cfg, SLOT_BIT(TFM_TABLE_ROLLING_RADIUS), &g_shifts_seen);
     tfm_synth_free(&syn);
 }
 
@@ -160,7 +186,9 @@ static void sums_equal_on_the_built_in_calibration(void **state)
     tfm_est_config_t cfg;
     tfm_est_default_config(&cfg);
     cfg.relaxation = 1u;
-    check_set(&blob, &cfg, 0u);
+    check_set(&blob, &cfg, 0u, &g_shifts_seen);
+    /* both forms of the input shift were exercised (left >= 0, right < 0) */
+    assert_int_equal(g_shifts_seen, 3u);
 }
 
 int main(void)
