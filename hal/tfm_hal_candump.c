@@ -109,11 +109,13 @@ static const signed char HEXV[256] = {
  * has any other shape (or is malformed): the general parser then decides,
  * with its error messages. The caller has checked line and rec.
  */
-static int parse_line_fast(const char *line, tfm_hal_candump_rec_t *rec)
+/* The timestamp "(S.F) " of the fast path: the position after it, or NULL
+ * (any other shape); *sec, *frac (as written) and *fd (6 or 9) set. */
+static const char *fast_timestamp(const char *line, uint64_t *sec_out, uint32_t *frac_out, size_t *fd_out)
 {
     const char *p = line;
     if (*p != '(') {
-        return 0;
+        return NULL;
     }
     p++;
     uint64_t sec = 0u;
@@ -124,7 +126,7 @@ static int parse_line_fast(const char *line, tfm_hal_candump_rec_t *rec)
     }
     const size_t sd = (size_t)(p - s0);
     if (sd == 0u || sd > 19u || *p != '.') {
-        return 0; /* 19 digits cannot overflow 64 bits */
+        return NULL; /* 19 digits cannot overflow 64 bits */
     }
     p++;
     uint32_t frac = 0u;
@@ -135,9 +137,17 @@ static int parse_line_fast(const char *line, tfm_hal_candump_rec_t *rec)
     }
     const size_t fd = (size_t)(p - f0);
     if ((fd != 6u && fd != 9u) || p[0] != ')' || p[1] != ' ') {
-        return 0;
+        return NULL;
     }
-    p += 2;
+    *sec_out = sec;
+    *frac_out = frac;
+    *fd_out = fd;
+    return p + 2;
+}
+
+/* The rest of a fast-path line after its timestamp: "IFACE III#DD..". */
+static int fast_rest(const char *p, uint64_t sec, uint32_t frac, size_t fd, tfm_hal_candump_rec_t *rec)
+{
     const char *const i0 = p;
     while (*p != ' ' && *p != '\t' && !is_end(*p) && p - i0 <= (ptrdiff_t)TFM_HAL_CANDUMP_IFACE_MAX) {
         p++;
@@ -189,12 +199,80 @@ static int parse_line_fast(const char *line, tfm_hal_candump_rec_t *rec)
     return 1;
 }
 
+
+/* The 8 bytes at p as a little-endian word (byte 0 lowest): one load, with
+ * a byte swap on a big-endian host. */
+static uint64_t load_le64(const char *p)
+{
+    uint64_t w;
+    memcpy(&w, p, sizeof w);
+#if defined(__BYTE_ORDER__) && (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)
+    w = __builtin_bswap64(w);
+#endif
+    return w;
+}
+
+/* 1 if every byte of w is an ASCII digit: high nibble 3, and adding 6 to
+ * each byte does not carry into it (low nibble <= 9; no carry leaves a byte) */
+static int all_digits8(uint64_t w)
+{
+    return ((w & 0xF0F0F0F0F0F0F0F0ull) == 0x3030303030303030ull) &&
+           (((w + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) == 0x3030303030303030ull);
+}
+
+/* The number written by the 8 ASCII digits of w (byte 0 the most
+ * significant): pairs, then quadruples, then the eight, by multiplies. */
+static uint32_t digits8_value(uint64_t w)
+{
+    w &= 0x0F0F0F0F0F0F0F0Full;
+    w = ((w * 10u) + (w >> 8)) & 0x00FF00FF00FF00FFull;
+    w = ((w * 100u) + (w >> 16)) & 0x0000FFFF0000FFFFull;
+    w = ((w * 10000u) + (w >> 32)) & 0xFFFFFFFFull;
+    return (uint32_t)w;
+}
+
+/*
+ * Fast path for the exact shape that `candump -l` and tfm_hal_candump_write
+ * produce: "(S.F) IFACE III#DD...", S 1..19 digits, F 6 or 9 digits, single
+ * spaces, IFACE 1..15 characters, a 3-digit standard id <= 7FF, 0..8 data bytes
+ * as hex pairs without separators, then the end of the line ("\n" or nothing).
+ * 1 with *rec filled exactly as the general parser fills it; 0 when the line
+ * has any other shape (or is malformed): the general parser then decides,
+ * with its error messages. The caller has checked line and rec; n is the
+ * number of bytes readable at line (its length, NUL excluded, or more).
+ * candump -l writes 10-digit seconds and 6-digit fractions: that timestamp is
+ * read eight digits at a time (same values as the digit loop).
+ */
+static int parse_line_fast(const char *line, size_t n, tfm_hal_candump_rec_t *rec)
+{
+    uint64_t sec;
+    uint32_t frac;
+    size_t fd;
+    if (n >= 20u && line[0] == '(' && line[11] == '.' && line[18] == ')' && line[19] == ' ') {
+        const uint64_t ws = load_le64(&line[1]);
+        /* bytes 12..17 as the low six digits of an eight-digit word "00FFFFFF" */
+        const uint64_t wf = (load_le64(&line[12]) << 16) | 0x3030u;
+        const unsigned c9 = (unsigned char)line[9] - (unsigned)'0';
+        const unsigned c10 = (unsigned char)line[10] - (unsigned)'0';
+        if (all_digits8(ws) && c9 <= 9u && c10 <= 9u && all_digits8(wf)) {
+            sec = ((uint64_t)digits8_value(ws) * 100u) + (uint64_t)(c9 * 10u + c10);
+            frac = digits8_value(wf);
+            return fast_rest(&line[20], sec, frac, 6u, rec);
+        }
+    }
+    const char *p = fast_timestamp(line, &sec, &frac, &fd);
+    if (p == NULL) {
+        return 0;
+    }
+    return fast_rest(p, sec, frac, fd, rec);
+}
+
 int tfm_hal_candump_parse_line(const char *line, tfm_hal_candump_rec_t *rec, char *why, size_t whylen)
 {
     if (line == NULL || rec == NULL) {
         return why_fail(why, whylen, "no line");
     }
-    if (parse_line_fast(line, rec) == 1) {
+    if (parse_line_fast(line, strnlen(line, 20u), rec) == 1) {
         return 1;
     }
     memset(rec, 0, sizeof *rec);

@@ -232,6 +232,12 @@ static void fast_path_equals_general(void **state)
         "(1436509052.249713) vcan0 0C0#00752043385802FA\n",
         "(0000000000.001000) can0 0A0#E2F08D208D200000\n",
         "(0000000000.001000) can0 0A0#E2F08D208D200000",
+        /* 10 + 6 digits: the timestamp read eight digits at a time */
+        "(9999999999.999999) can0 7FF#FF\n",
+        "(0123456789.012345) c 001#\n",
+        "(1234567890.987654) abcdefghijklmno 123#0102030405060708\n",
+        "(1234567890.9876543) c 123#01\n",
+        "(1234567890.987654)c 123#01\n",
         "(12.123456789) x 7FF#\n",
         "(1.000001) abcdefghijklmno 000#0102030405060708\n",
         "(1.000001) abcdefghijklmnop 000#01\n",
