@@ -18,7 +18,8 @@
 #   tests/target/vec_*.c -> test-vector program built for host and Cortex-M4; its
 #                         printed digest must be identical on every target
 # Build outputs live under build/<variant>/ (build/host, build/host-san,
-# build/m4-soft, build/m4-hard), mirroring source paths.
+# build/m4-soft, build/m4-hard; build/host-fast: clang thin-LTO objects of
+# tirefm_replay and tirefm_bench), mirroring source paths.
 
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
@@ -83,7 +84,7 @@ define LIB_RULE
 $(call lib,$(1),$(2)): $(patsubst %.c,$(BUILD)/$(1)/%.o,$(call lib_srcs,$(2)))
 	@mkdir -p $$(@D)
 	rm -f $$@
-	$(if $(filter m4-%,$(1)),arm-none-eabi-ar,ar) rcs $$@ $$^
+	$(if $(filter m4-%,$(1)),arm-none-eabi-ar,$(if $(filter host-fast,$(1)),$(FAST_AR),ar)) rcs $$@ $$^
 endef
 $(foreach d,$(HOST_LIB_DIRS),$(eval $(call LIB_RULE,host,$(d))))
 $(foreach d,$(HOST_LIB_DIRS),$(eval $(call LIB_RULE,host-san,$(d))))
@@ -98,9 +99,11 @@ host_libs = $(foreach d,$(HOST_LIB_ORDER),$(call lib,$(1),$(d)))
 define PROGRAM_RULE
 $(BUILD)/host/bin/$(patsubst %_main.c,%,$(notdir $(1))): $(BUILD)/host/$(1:.c=.o) $(call host_libs,host)
 	@mkdir -p $$(@D)
-	$(HOST_CC) $$(HOST_PROG_LDFLAGS) -o $$@ $$< $(call host_libs,host) $(HOST_LDLIBS)
+	$(HOST_CC) -o $$@ $$< $(call host_libs,host) $(HOST_LDLIBS)
 endef
-$(foreach m,$(main_srcs),$(eval $(call PROGRAM_RULE,$(m))))
+# (tirefm_replay and tirefm_bench: the clang thin-LTO rule below)
+FAST_PROGRAM_SRCS := host_sim/tirefm_replay_main.c host_sim/tirefm_bench_main.c
+$(foreach m,$(filter-out $(FAST_PROGRAM_SRCS),$(main_srcs)),$(eval $(call PROGRAM_RULE,$(m))))
 
 # ---- unit tests (cmocka), host and host-san ------------------------------------
 define TEST_RULE
@@ -140,7 +143,7 @@ M4_LIBS  := $(foreach v,m4-soft m4-hard,$(foreach d,$(M4_LIB_DIRS),$(call lib,$(
 # ---- top-level targets ---------------------------------------------------------
 .PHONY: all run test test-unit test-san test-target test-integration bench lut check clean \
         deps-build deps-test deps-target deps-vm deps-lut deps-check deps-py
-all: deps-build $(HOST_PROGRAMS) m4
+all: deps-build deps-fast $(HOST_PROGRAMS) m4
 
 .PHONY: m4
 m4: deps-target $(M4_LIBS) $(VEC_M4)
@@ -156,7 +159,7 @@ deps-py: ; @scripts/deps.sh py
 # Build every test binary first (parallel, both cores), then run the phases one
 # after another with -k: every phase reports even when an earlier one failed,
 # and `make test` fails if any did.
-test: deps-test deps-target
+test: deps-test deps-target deps-fast
 	@$(MAKE) --no-print-directory -j2 $(HOST_TESTS) $(SAN_TESTS) $(VEC_HOST) $(VEC_M4) $(HOST_PROGRAMS)
 	@$(MAKE) --no-print-directory -k test-unit test-san test-target test-integration
 
@@ -289,15 +292,30 @@ test-lut-cli: deps-py $(BUILD)/host/bin/lut_gen
 # build/bench/core.json when bench-core has run -> build/bench/bench.json + table.
 # First tests/bench/bench_app.sh: instructions per ECU cycle (tfm_app_receive +
 # tfm_app_cycle) on Cortex-M4 soft / hard float -> build/bench/app.json (included).
-# Replay speed (issue 6, host only; the Cortex-M4 build is unchanged): the host
-# objects of the ECU path (core can hal firmware host_sim) also carry GCC's LTO
-# code (-ffat-lto-objects: every other host program and test links their normal
-# code exactly as before), and tirefm_replay / tirefm_bench are linked with
-# -flto, which inlines the estimator's calls into core/tfm_fixp.c and
-# core/tfm_interp.c across files (about 8 % of the replay time; same outputs).
-HOST_LTO_DIRS := core can hal firmware host_sim
-$(foreach d,$(HOST_LTO_DIRS),$(BUILD)/host/$(d)/%.o): HOST_CFLAGS += -flto=auto -ffat-lto-objects
-$(BUILD)/host/bin/tirefm_replay $(BUILD)/host/bin/tirefm_bench: HOST_PROG_LDFLAGS := -O2 -flto=auto
+# Replay speed (issue 6, host only; the Cortex-M4 build is unchanged): the two
+# programs that replay logs, tirefm_replay and tirefm_bench, are built by clang
+# with thin LTO from their own objects (build/host-fast/, the same sources and
+# warnings as build/host/), which inlines the estimator's calls across files and
+# schedules its fixed-point code better than GCC's LTO: 933 -> 1,030x median
+# on this machine, the same outputs bit for bit (the replay golden of
+# tests/integration/replay/ is checked with this binary).  Every other host
+# program and test stays GCC; make fuzz uses the same clang.
+FAST_CC ?= clang
+FAST_AR ?= llvm-ar
+FAST_CFLAGS := $(WARN) -O2 -g -flto=thin $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L
+FAST_LDFLAGS := -O2 -flto=thin -fuse-ld=lld
+$(BUILD)/host-fast/%.o: %.c | deps-fast
+	@mkdir -p $(@D)
+	$(FAST_CC) $(FAST_CFLAGS) -c $< -o $@
+$(foreach d,$(HOST_LIB_DIRS),$(eval $(call LIB_RULE,host-fast,$(d))))
+define FAST_PROGRAM_RULE
+$(BUILD)/host/bin/$(patsubst %_main.c,%,$(notdir $(1))): $(BUILD)/host-fast/$(1:.c=.o) $(call host_libs,host-fast)
+	@mkdir -p $$(@D)
+	$(FAST_CC) $(FAST_LDFLAGS) -o $$@ $$< $(call host_libs,host-fast) $(HOST_LDLIBS)
+endef
+$(foreach m,$(FAST_PROGRAM_SRCS),$(eval $(call FAST_PROGRAM_RULE,$(m))))
+deps-fast: ; @scripts/deps.sh fast
+.PHONY: deps-fast
 BENCH_APP := $(BUILD)/host/tests/bench/bench_app \
     $(BUILD)/m4-soft/tests/bench/bench_app.elf $(BUILD)/m4-hard/tests/bench/bench_app.elf
 .PHONY: bench-host

@@ -297,7 +297,7 @@ static inline int32_t cell_sum_dsp(const int16_t *d, uint32_t base, uint32_t oq,
     acc = __builtin_arm_smlad((int)vu, (int)wu, acc);
     return -acc;
 }
-#else
+#elif !defined(EST_SUMS_SSE2)
 /* Trilinear sum of one table at the cell p (see tfm_est_scalars). */
 static inline int32_t cell_sum(const int16_t *p, uint32_t n2, uint32_t s0, int32_t c0,
                                int32_t h00, int32_t c2, int32_t h01, int32_t c4, int32_t h10,

@@ -18,6 +18,8 @@ pkgs_for() {
         lut)    echo "gnuplot-nox" ;;
         py)     echo "python3 python3-can python3-canmatrix" ;;
         fuzz)   echo "clang libclang-rt-14-dev" ;;
+        # fast: clang thin-LTO build of the replay programs (Makefile, host-fast)
+        fast)   echo "clang lld llvm" ;;
         check)  echo "cppcheck clang-tidy" ;;
         cov)    echo "gcovr" ;;
         *) echo "deps.sh: unknown group '$1'" >&2; exit 2 ;;
