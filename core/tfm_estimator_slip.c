@@ -190,7 +190,7 @@ int32_t tfm_est_atan_q16(int32_t t_q16)
     uint32_t f = x - (i << 8);                          /* 0..256, Q0.8 */
     int32_t y0 = tfm_est_atan_table[i];
     /* 0 < dy < 2^22 (atan rises), f <= 256: the product fits 31 bits */
-    uint32_t dy = (uint32_t)(tfm_est_atan_table[i + 1u] - y0);
+    uint32_t dy = (uint32_t)tfm_est_atan_table[i + 1u] - (uint32_t)y0;
     int32_t y = y0 + (int32_t)(((dy * f) + 128u) >> 8);   /* atan(x), Q2.30 */
     y = est_sel(big, HALF_PI_Q30 - y, y);
     int32_t r = est_rsh32(y, 14u);    /* Q16.16 (0 <= y <= pi/2 2^30 < 2^31 - 2^13: exact) */
@@ -205,8 +205,8 @@ void tfm_est_sincos_q30(int32_t x_q16, int32_t *sin_q30, int32_t *cos_q30)
     uint32_t f = ax - (i << 8);                         /* 0..256, Q0.8 */
     /* on [0, 1] rad sin rises and cos falls: both steps are positive and
      * below 2^22, so the products with f <= 256 fit 31 bits */
-    uint32_t ds = (uint32_t)(tfm_est_sin_table[i + 1u] - tfm_est_sin_table[i]);
-    uint32_t dc = (uint32_t)(tfm_est_cos_table[i] - tfm_est_cos_table[i + 1u]);
+    uint32_t ds = (uint32_t)tfm_est_sin_table[i + 1u] - (uint32_t)tfm_est_sin_table[i];
+    uint32_t dc = (uint32_t)tfm_est_cos_table[i] - (uint32_t)tfm_est_cos_table[i + 1u];
     int32_t s = tfm_est_sin_table[i] + (int32_t)(((ds * f) + 128u) >> 8);
     int32_t c = tfm_est_cos_table[i] - (int32_t)(((dc * f) + 128u) >> 8);
     *sin_q30 = est_signed(s, (uint32_t)(x < 0));        /* sin is odd, cos even */
