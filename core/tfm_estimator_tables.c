@@ -212,7 +212,7 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
             set->sum_bias[slot] = 0x80000000u >> r;
         }
         for (uint32_t a = 0u; a < 3u; a++) {
-            const int32_t sh = set->axis_shift[a];
+            const int32_t sh = (int32_t)set->axis_shift[a];
             const uint32_t l = (uint32_t)est_clamp(sh, 0, 31);
             const uint32_t r = (uint32_t)est_clamp(-sh, 0, 31);
             set->in_left[a] = (uint8_t)((sh >= 0) ? 1u : 0u);
