@@ -318,9 +318,14 @@ TFM_APP_NOINLINE static uint32_t emit_wheel_frames(tfm_app_t *app, tfm_can_frame
     const tfm_can_signal_t *const fs = tfm_can_forces_fl_signals;
     const tfm_can_signal_t *const ls = tfm_can_limits_fl_signals;
     const tfm_can_signal_t *const ds = tfm_can_drive_limits_signals;
+    /* driving maxima's status: the worst wheel (numerically largest of
+     * Valid 2 < Degraded 3 < SafeValue 4) */
+    uint32_t worst = OUT_VALID;
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
         const tfm_est_wheel_output_t *o = &app->out.wheel[w];
-        const uint8_t status = (uint8_t)wheel_status(o, (uint32_t)app->mu_degraded >> w);
+        const uint32_t st = wheel_status(o, (uint32_t)app->mu_degraded >> w);
+        const uint8_t status = (uint8_t)st;
+        worst = (st > worst) ? st : worst;
 
         tfm_can_forces_fl_t fm;
         (void)tfm_can_forces_fl_init(&fm);
@@ -354,13 +359,7 @@ TFM_APP_NOINLINE static uint32_t emit_wheel_frames(tfm_app_t *app, tfm_can_frame
         (void)tfm_can_limits_fl_pack(l->data, &lm, sizeof l->data);
         end_frame(app, l, lmsg, TFM_EST_WHEELS + w);
     }
-    /* driving maxima of the four wheels; status: the worst wheel (numerically
-     * largest of Valid 2 < Degraded 3 < SafeValue 4) */
-    uint32_t worst = OUT_VALID;
-    for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
-        const uint32_t st = wheel_status(&app->out.wheel[w], (uint32_t)app->mu_degraded >> w);
-        worst = (st > worst) ? st : worst;
-    }
+    /* driving maxima of the four wheels */
     const tfm_est_wheel_output_t *ow = app->out.wheel;
     tfm_can_drive_limits_t dm;
     (void)tfm_can_drive_limits_init(&dm);
