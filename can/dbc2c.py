@@ -357,7 +357,7 @@ extern "C" {
 /** Descriptor table of every message, in DBC order. */
 extern const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT];
 /** tfm_can_message_range_errors(msg, data) with the message's constants for
- *  the descriptors of tfm_can_messages (unpack, then each signal whose DBC
+ *  the received messages' descriptors in tfm_can_messages (unpack, then each signal whose DBC
  *  range is narrower than its raw field compared with it); any other
  *  descriptor takes the descriptor loop.  The same count for every payload
  *  (tests/can/test_tfm_can_msgs_all.c compares the two). */
@@ -448,8 +448,11 @@ uint32_t tfm_can_msgs_range_errors(const tfm_can_message_t *msg, const uint8_t *
                 pt, fn, s['ctype'], pt, p, si))
             c.append('int %s_is_in_range(%s raw)\n{\n    return tfm_can_signal_in_range(&%s_signals[%d], (int64_t)raw);\n}\n\n' % (
                 fn, s['ctype'], p, si))
+    # only the messages the module receives: their range check runs on the
+    # receive supervision's path; the others keep the descriptor loop
     for msg in msgs:
-        c.append(range_fn(msg))
+        if msg['is_input']:
+            c.append(range_fn(msg))
     c.append('const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT] = {\n')
     for msg in msgs:
         p = 'tfm_can_' + msg['snake']
@@ -464,7 +467,8 @@ uint32_t tfm_can_msgs_range_errors(const tfm_can_message_t *msg, const uint8_t *
     c.append('    if ((msg == NULL) || (data == NULL)) {\n        return 1u;\n    }\n')
     c.append('    /* which descriptor is fixed per receive slot, never by the data */\n')
     for k, msg in enumerate(msgs):
-        c.append('    if (msg == &tfm_can_messages[%d]) {\n        return range_errors_%s(data);\n    }\n' % (k, msg['snake']))
+        if msg['is_input']:
+            c.append('    if (msg == &tfm_can_messages[%d]) {\n        return range_errors_%s(data);\n    }\n' % (k, msg['snake']))
     c.append('    return tfm_can_message_range_errors(msg, data);\n}\n')
     h.append('\n/** X-macro of every message, DBC order: X(msg, MSG) with tfm_can_<msg>_t and\n'
              ' *  TFM_CAN_<MSG>_... (e.g. for tests: X(msg, MSG) -> TFM_CAN_<MSG>_SIGNALS(...)). */\n')

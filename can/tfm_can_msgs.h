@@ -46,7 +46,7 @@ extern "C" {
 /** Descriptor table of every message, in DBC order. */
 extern const tfm_can_message_t tfm_can_messages[TFM_CAN_MESSAGE_COUNT];
 /** tfm_can_message_range_errors(msg, data) with the message's constants for
- *  the descriptors of tfm_can_messages (unpack, then each signal whose DBC
+ *  the received messages' descriptors in tfm_can_messages (unpack, then each signal whose DBC
  *  range is narrower than its raw field compared with it); any other
  *  descriptor takes the descriptor loop.  The same count for every payload
  *  (tests/can/test_tfm_can_msgs_all.c compares the two). */
