@@ -371,8 +371,9 @@ check: deps-check deps-target
 # M4 firmware vector ELF, bound 512 bytes; recursion or an unresolved indirect call
 # fails (--self-test first proves it on tests/stack/stack_selftest.c). STACK_WAIVE
 # lists roots measured over the bound (open items, README): they pass up to the
-# written figure, never above it. Open item: tfm_app_cycle measured 608 bytes
-# (its own 144 + tfm_est_step 344 + tfm_est_curve 72 + tfm_est_atan_q16 48).
+# written figure, never above it (none now). Then the estimator's goal (issue 4):
+# tfm_est_step <= 256 bytes in every configuration of the Dugoff and Gim models
+# (default included; the table model's tfm_est_curve is --not-called: 324 bytes).
 # make coverage / test-coverage: build/host-cov/ (-O0 --coverage; TFM_TEST_SANITIZED
 # shrinks the long random loops as in host-san), tests/core + tests/can, gcovr on
 # core/ and can/ -> build/coverage/; the gate (100 % lines, 95 % branches) covers
@@ -386,12 +387,18 @@ test-reliability: test-stack test-coverage
 
 STACK_ELF   := $(BUILD)/m4-soft/tests/target/vec_firmware.elf
 STACK_BOUND := 512
+STACK_BOUND_EST_BRUSH := 256
+STACK_EST_BRUSH_NOT_CALLED := tfm_est_curve
 STACK_WAIVE :=
 test-stack: deps-target $(STACK_ELF) $(M4_LIBS)
 	@scripts/stack_bound.py --self-test
 	@scripts/stack_bound.py --elf $(STACK_ELF) --bound $(STACK_BOUND) \
 	    $(foreach d,$(M4_LIB_DIRS),--su-dir $(BUILD)/m4-soft/$(d)) \
 	    $(addprefix --waive ,$(STACK_WAIVE)) --json $(BUILD)/stack/stack.json
+	@scripts/stack_bound.py --elf $(STACK_ELF) --bound $(STACK_BOUND_EST_BRUSH) \
+	    $(foreach d,$(M4_LIB_DIRS),--su-dir $(BUILD)/m4-soft/$(d)) --root tfm_est_step \
+	    $(addprefix --not-called ,$(STACK_EST_BRUSH_NOT_CALLED)) \
+	    --json $(BUILD)/stack/stack_est_brush.json
 
 COV_CFLAGS := $(WARN) -O0 -g --coverage $(DEPFLAGS) $(INCLUDES) \
               -D_POSIX_C_SOURCE=200809L -DTFM_TEST_SANITIZED=1

@@ -156,15 +156,6 @@ tfm_est_status_t tfm_est_calibrate(tfm_est_t *est, const tfm_blob_t *blob,
     return st;
 }
 
-/* Shared per-step values. */
-typedef struct {
-    int32_t vx;       /**< vehicle motion, clamped, Q16.16 */
-    int32_t vy;
-    int32_t yaw;
-    uint32_t clamped; /**< TFM_IN_VEH_* bits */
-    uint32_t invalid;
-} est_vehicle_t;
-
 static int32_t clamp_in(int32_t x, int32_t lo, int32_t hi, uint32_t bit, uint32_t *clamped)
 {
     int32_t y = est_clamp(x, lo, hi);
@@ -180,117 +171,202 @@ static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw
     return tfm_est_scalar(t, EST_SLOT(id), raw);
 }
 
-static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const est_vehicle_t *veh,
-                      uint32_t w, const tfm_est_wheel_input_t *in, tfm_est_wheel_state_t *state,
-                      tfm_est_wheel_output_t *o)
+/*
+ * One wheel's step runs in phases, each its own function on Cortex-M4,
+ * called in this order by tfm_est_step with the wheel's est_wheel_work_t:
+ *   est_wheel_inputs   load, road friction, pressure; validity
+ *   est_wheel_cells    grid cells of the scalar tables    } cells: block 1
+ *   tfm_est_scalars    their trilinear sums (wk.raw)      }
+ *   est_wheel_limits   rolling radius, friction limits, the table-only outputs
+ *   est_wheel_velocity the kinematic inputs' flags, wheel-centre velocity
+ *   est_wheel_slip     slip ratio / angle, low speed      } slip s and
+ *   [tfm_est_relax]    relaxation (configured)            } forces f:
+ *   est_wheel_brush + tfm_est_dugoff / tfm_est_gim        } block 2
+ *     + tfm_est_brush_mz, or tfm_est_curve (table model)  }
+ *   tfm_est_ellipse, est_wheel_outputs                    }
+ * A phase's temporaries live in its own frame and are gone when the next
+ * one runs; what passes between phases is named in est_wheel_work_t, the
+ * slip and forces (blocks 1 and 2 share their stack), and the flags in the
+ * wheel's output.  So the deepest stack is tfm_est_step's frame plus one
+ * phase: 248 bytes for the default model, <= 256 for every configuration
+ * of Dugoff and Gim (make test checks it; the table model: 324), where the
+ * whole wheel in one function spilled ~150 bytes of temporaries (400).  The
+ * price is the calls: +292 M4 instructions per 4-wheel step (make
+ * bench-core).  On the host the phases are inlined (no stack goal there).
+ * Each phase is constant time; which phases run depends on the
+ * configuration only.
+ */
+#if defined(TFM_TARGET_M4)
+#define EST_PHASE __attribute__((noinline, noclone))
+#else
+#define EST_PHASE
+#endif
+
+/** The three grid cells of the scalar tables (load, road friction, pressure). */
+typedef struct {
+    tfm_prelookup_t load;
+    tfm_prelookup_t mu;
+    tfm_prelookup_t pressure;
+} est_cells_t;
+
+/* Inputs of the table lookup (load, road friction, pressure) clamped and
+ * flagged, and validity of every needed input; returns the pressure
+ * (kPa, Q16.16, clamped). */
+EST_PHASE static int32_t est_wheel_inputs(const tfm_est_t *est, const tfm_est_input_t *in, uint32_t w,
+                                          est_wheel_work_t *wk, tfm_est_wheel_output_t *o)
 {
-    const tfm_est_config_t *cfg = &est->cfg;
+    const tfm_est_wheel_input_t *iw = &in->wheel[w];
     uint32_t clamped = 0u;
     uint32_t need = NEED_ALWAYS;
-    uint32_t status = 0u;
-    int32_t vx;
-    int32_t vy;
-    int32_t raw[EST_SCALAR_SLOTS];
-    est_slip_t s;
-    est_force_t f;
-
-    /* ---- inputs: clamp and flag ---- */
-    int32_t omega = clamp_in(in->omega_q16, -TFM_EST_OMEGA_MAX_Q16, TFM_EST_OMEGA_MAX_Q16,
-                             TFM_IN_OMEGA, &clamped);
-    int32_t fz = clamp_in(in->fz_q12, 0, TFM_EST_FZ_MAX_Q12, TFM_IN_FZ, &clamped);
-    int32_t camber = clamp_in(in->camber_q16, -TFM_EST_CAMBER_MAX_Q16, TFM_EST_CAMBER_MAX_Q16,
-                              TFM_IN_CAMBER, &clamped);
-    int32_t press = clamp_in(in->pressure_q16, TFM_EST_PRESSURE_MIN_Q16, TFM_EST_PRESSURE_MAX_Q16,
+    uint32_t veh_invalid = 0u;
+    int32_t fz = clamp_in(iw->fz_q12, 0, TFM_EST_FZ_MAX_Q12, TFM_IN_FZ, &clamped);
+    int32_t press = clamp_in(iw->pressure_q16, TFM_EST_PRESSURE_MIN_Q16, TFM_EST_PRESSURE_MAX_Q16,
                              TFM_IN_PRESSURE, &clamped);
-    int32_t mu_road = clamp_in(in->mu_road_q16, 0, TFM_EST_MU_ROAD_MAX_Q16, TFM_IN_MU_ROAD,
+    int32_t mu_road = clamp_in(iw->mu_road_q16, 0, TFM_EST_MU_ROAD_MAX_Q16, TFM_IN_MU_ROAD,
                                &clamped);
-    if (cfg->velocity_source == (uint32_t)TFM_EST_VEL_VEHICLE) {
-        int32_t sn;
-        int32_t cs;
-        int32_t steer = clamp_in(in->steer_q16, -TFM_EST_STEER_MAX_Q16, TFM_EST_STEER_MAX_Q16,
-                                 TFM_IN_STEER, &clamped);
-        /* wheel-centre velocity in the vehicle frame: v + omega_z x r */
-        int32_t vxv = veh->vx - est_mul_q16(veh->yaw, cfg->wheel_y_q16[w]);
-        int32_t vyv = veh->vy + est_mul_q16(veh->yaw, cfg->wheel_x_q16[w]);
-        tfm_est_sincos_q30(steer, &sn, &cs);
-        /* rotate into the wheel frame (steer about +z) */
-        vx = est_sat64(est_rsh64(((int64_t)vxv * cs) + ((int64_t)vyv * sn), 30u));
-        vy = est_sat64(est_rsh64(((int64_t)vyv * cs) - ((int64_t)vxv * sn), 30u));
-        vx = est_clamp(vx, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
-        vy = est_clamp(vy, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
+    if (est->cfg.velocity_source == (uint32_t)TFM_EST_VEL_VEHICLE) {
+        /* the vehicle inputs' flags (their clamped values: est_wheel_velocity) */
+        (void)clamp_in(in->vehicle_vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16,
+                       TFM_IN_VEH_VX, &clamped);
+        (void)clamp_in(in->vehicle_vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16,
+                       TFM_IN_VEH_VY, &clamped);
+        (void)clamp_in(in->yaw_rate_q16, -TFM_EST_YAW_MAX_Q16, TFM_EST_YAW_MAX_Q16,
+                       TFM_IN_YAW_RATE, &clamped);
+        veh_invalid = NEED_VEH & ~in->vehicle_valid;
         need |= (uint32_t)TFM_IN_STEER;
-        clamped |= veh->clamped;
     } else {
-        vx = clamp_in(in->vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VX,
-                      &clamped);
-        vy = clamp_in(in->vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VY,
-                      &clamped);
         need |= NEED_WHEEL;
     }
-    uint32_t invalid = (need & ~in->valid) | veh->invalid;
-    uint32_t ok = (uint32_t)(invalid == 0u);
-    uint32_t keep = 0u - ok; /* all ones if the outputs are valid */
+    wk->fz = fz;
+    wk->mu_road = mu_road;
+    o->invalid_inputs = (need & ~iw->valid) | veh_invalid;
+    o->clamped_inputs = clamped;
+    return press;
+}
 
-    /* ---- table parameters at (Fz, mu_road, pressure) ---- */
-    tfm_prelookup_t pl;
-    tfm_prelookup_t pm;
-    tfm_prelookup_t pp;
+/* The grid cells of the scalar tables at the wheel's load, road friction
+ * and pressure (kPa, Q16.16); returns TFM_ST_TABLE_EDGE if an input is
+ * beyond its axis, else 0. */
+EST_PHASE static uint32_t est_wheel_cells(const tfm_est_tables_t *set, const est_wheel_work_t *wk,
+                                          int32_t press, est_cells_t *cells)
+{
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_LOAD],
-                       est_shift_axis(set, TFM_EST_AXIS_LOAD, fz), &pl);
+                       est_shift_axis(set, TFM_EST_AXIS_LOAD, wk->fz), &cells->load);
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_MU],
-                       est_shift_axis(set, TFM_EST_AXIS_MU, mu_road), &pm);
+                       est_shift_axis(set, TFM_EST_AXIS_MU, wk->mu_road), &cells->mu);
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_PRESSURE],
-                       est_shift_axis(set, TFM_EST_AXIS_PRESSURE, press), &pp);
-    status |= (uint32_t)TFM_ST_TABLE_EDGE &
-              (0u - (uint32_t)((pl.clamped | pm.clamped | pp.clamped) != 0u));
-    tfm_est_scalars(set, &pl, &pm, &pp, raw);
-    int32_t mupk_b = scalar(set, TFM_TABLE_MU_PEAK_BRAKE, raw);
-    int32_t mupk_d = scalar(set, TFM_TABLE_MU_PEAK_DRIVE, raw);
-    int32_t mupk_l = scalar(set, TFM_TABLE_MU_PEAK_LATERAL, raw);
-    int32_t kpk_b = scalar(set, TFM_TABLE_SLIP_PEAK_BRAKE, raw);
-    int32_t kpk_d = scalar(set, TFM_TABLE_SLIP_PEAK_DRIVE, raw);
-    int32_t apk = scalar(set, TFM_TABLE_ALPHA_PEAK, raw);
-    int32_t cx = scalar(set, TFM_TABLE_CX_NORM, raw);
-    int32_t cy = scalar(set, TFM_TABLE_CY_NORM, raw);
-    int32_t cg = scalar(set, TFM_TABLE_CGAMMA_NORM, raw);
-    int32_t trail0 = scalar(set, TFM_TABLE_TRAIL, raw);
-    int32_t re_q28;
-    if (cfg->rolling_radius_q28[w] != 0) {
-        re_q28 = cfg->rolling_radius_q28[w];
-    } else {
-        re_q28 = est_clamp(tfm_est_scalar_q(set, EST_SLOT(TFM_TABLE_ROLLING_RADIUS), raw, 28),
-                           26843546, 536870912);               /* 0.1 .. 2 m, Q4.28 */
-    }
+                       est_shift_axis(set, TFM_EST_AXIS_PRESSURE, press), &cells->pressure);
+    return (uint32_t)TFM_ST_TABLE_EDGE &
+           (0u - (uint32_t)((cells->load.clamped | cells->mu.clamped | cells->pressure.clamped) != 0u));
+}
 
-    /* ---- friction limits ---- */
+/* Rolling radius, friction limits, and the outputs that depend on the
+ * tables only (written now, so none of them is carried to the end). */
+EST_PHASE static void est_wheel_limits(const tfm_est_t *est, uint32_t w, est_wheel_work_t *wk,
+                                       tfm_est_wheel_output_t *o)
+{
+    const tfm_est_tables_t *set = &est->set[est->active];
+    const int32_t *raw = wk->raw;
+    const int32_t fz = wk->fz;
+    const uint32_t keep = est_valid_mask(o->invalid_inputs);
     /* limits per unit Fz in Q8.24 (small friction keeps its precision) */
-    int32_t mu_scale = est_min(est_mulu(mu_road, set->inv_mu_lo_q16, 8u), EST_ONE_Q24); /* Q8.24 */
+    int32_t mu_scale = est_mu_scale(set, wk->mu_road); /* Q8.24 */
     /* the peaks clamped to [0, 32) (no tire is near: mu <= ~3), so the
      * limits stay below 2^29 (Q8.24) and their product needs no saturation
      * (a saturating 64-bit select compiles to a data-dependent branch):
      * peak < 2^21, mu_scale <= 2^24, product < 2^45 (est_mulu_b) */
-    int32_t lim_b = est_mulu_b(est_clamp(mupk_b, 0, EST_MU_PEAK_MAX_Q16), mu_scale, 16u); /* Q8.24 */
-    int32_t lim_d = est_mulu_b(est_clamp(mupk_d, 0, EST_MU_PEAK_MAX_Q16), mu_scale, 16u);
-    int32_t lim_l = est_mulu_b(est_clamp(mupk_l, 0, EST_MU_PEAK_MAX_Q16), mu_scale, 16u);
-
-    /* outputs that depend on the tables only, written now so their values
-     * do not stay live (register pressure) through the model */
+    int32_t lim_b = est_mulu_b(est_clamp(scalar(set, TFM_TABLE_MU_PEAK_BRAKE, raw), 0,
+                                         EST_MU_PEAK_MAX_Q16), mu_scale, 16u); /* Q8.24 */
+    int32_t lim_d = est_mulu_b(est_clamp(scalar(set, TFM_TABLE_MU_PEAK_DRIVE, raw), 0,
+                                         EST_MU_PEAK_MAX_Q16), mu_scale, 16u);
+    int32_t lim_l = est_mulu_b(est_clamp(scalar(set, TFM_TABLE_MU_PEAK_LATERAL, raw), 0,
+                                         EST_MU_PEAK_MAX_Q16), mu_scale, 16u);
+    wk->lim_b = lim_b;
+    wk->lim_d = lim_d;
+    wk->lim_l = lim_l;
     o->fx_max_brake_q12 = est_keep(est_mulu(lim_b, fz, 24u), keep);
     o->fx_max_drive_q12 = est_keep(est_mulu(lim_d, fz, 24u), keep);
     o->fy_max_q12 = est_keep(est_mulu(lim_l, fz, 24u), keep);
-    o->slip_ratio_peak_brake_q16 = est_keep(-est_max(kpk_b, 0), keep); /* kpk_b <= 32767 << 16 */
-    o->slip_ratio_peak_drive_q16 = est_keep(est_max(kpk_d, 0), keep);
-    o->slip_angle_peak_q16 = est_keep(est_max(apk, 0), keep);
+    /* kpk_b <= 32767 << 16 */
+    o->slip_ratio_peak_brake_q16 =
+        est_keep(-est_max(scalar(set, TFM_TABLE_SLIP_PEAK_BRAKE, raw), 0), keep);
+    o->slip_ratio_peak_drive_q16 = est_keep(est_max(scalar(set, TFM_TABLE_SLIP_PEAK_DRIVE, raw), 0), keep);
+    o->slip_angle_peak_q16 = est_keep(est_max(scalar(set, TFM_TABLE_ALPHA_PEAK, raw), 0), keep);
     o->mu_peak_brake_q16 = est_keep(est_rsh32(lim_b, 8u), keep);
     o->mu_peak_drive_q16 = est_keep(est_rsh32(lim_d, 8u), keep);
     o->mu_peak_lateral_q16 = est_keep(est_rsh32(lim_l, 8u), keep);
     /* |cx|, |cy| <= 2^30 + 2^17 (a trilinear sum shifted right), fz < 2^27:
      * the products are below 2^57.1, the results below 2^29.1 */
-    o->cx_n = est_keep(est_mulu_b(est_max(cx, 0), fz, 28u), keep);
-    o->cy_n_per_rad = est_keep(est_mulu_b(est_max(cy, 0), fz, 28u), keep);
+    o->cx_n = est_keep(est_mulu_b(est_max(scalar(set, TFM_TABLE_CX_NORM, raw), 0), fz, 28u), keep);
+    o->cy_n_per_rad = est_keep(est_mulu_b(est_max(scalar(set, TFM_TABLE_CY_NORM, raw), 0), fz, 28u),
+                               keep);
+    /* rolling radius of wheel w: the configured one or the table's (0.1 .. 2 m) */
+    int32_t re_q28 = est->cfg.rolling_radius_q28[w];
+    if (re_q28 == 0) {
+        re_q28 = est_clamp(tfm_est_scalar_q(set, EST_SLOT(TFM_TABLE_ROLLING_RADIUS), raw, 28),
+                           26843546, 536870912);
+    }
+    wk->re_q28 = re_q28;
     o->rolling_radius_q16 = est_keep(est_rsh32(re_q28, 12u), keep);    /* re_q28 in (0, 2^30] */
+}
 
-    /* ---- slip kinematics (ISO 8855 / SAE J670) ---- */
+/* The wheel's kinematic inputs clamped and flagged (wheel speed, camber:
+ * their values again in est_wheel_slip; the vehicle inputs' flags:
+ * est_wheel_inputs), and the wheel-centre velocity in the
+ * wheel frame, m/s, Q16.16: the wheel inputs clamped to +-TFM_EST_SPEED_MAX,
+ * or from the vehicle motion, the wheel position and the steer angle,
+ * clamped to twice that. */
+EST_PHASE static void est_wheel_velocity(const tfm_est_t *est, const tfm_est_input_t *in,
+                                         uint32_t w, est_wheel_work_t *wk,
+                                         tfm_est_wheel_output_t *o)
+{
+    const tfm_est_config_t *cfg = &est->cfg;
+    const tfm_est_wheel_input_t *iw = &in->wheel[w];
+    uint32_t clamped = o->clamped_inputs;
+    (void)clamp_in(iw->omega_q16, -TFM_EST_OMEGA_MAX_Q16, TFM_EST_OMEGA_MAX_Q16, TFM_IN_OMEGA,
+                   &clamped);
+    (void)clamp_in(iw->camber_q16, -TFM_EST_CAMBER_MAX_Q16, TFM_EST_CAMBER_MAX_Q16, TFM_IN_CAMBER,
+                   &clamped);
+    if (cfg->velocity_source == (uint32_t)TFM_EST_VEL_VEHICLE) {
+        int32_t sn;
+        int32_t cs;
+        int32_t steer = clamp_in(iw->steer_q16, -TFM_EST_STEER_MAX_Q16, TFM_EST_STEER_MAX_Q16,
+                                 TFM_IN_STEER, &clamped);
+        int32_t vvx = est_clamp(in->vehicle_vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16);
+        int32_t vvy = est_clamp(in->vehicle_vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16);
+        int32_t yaw = est_clamp(in->yaw_rate_q16, -TFM_EST_YAW_MAX_Q16, TFM_EST_YAW_MAX_Q16);
+        /* wheel-centre velocity in the vehicle frame: v + omega_z x r */
+        int32_t vxv = vvx - est_mul_q16(yaw, cfg->wheel_y_q16[w]);
+        int32_t vyv = vvy + est_mul_q16(yaw, cfg->wheel_x_q16[w]);
+        tfm_est_sincos_q30(steer, &sn, &cs);
+        /* rotate into the wheel frame (steer about +z) */
+        int32_t vx = est_sat64(est_rsh64(((int64_t)vxv * cs) + ((int64_t)vyv * sn), 30u));
+        int32_t vy = est_sat64(est_rsh64(((int64_t)vyv * cs) - ((int64_t)vxv * sn), 30u));
+        wk->vx = est_clamp(vx, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
+        wk->vy = est_clamp(vy, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
+    } else {
+        wk->vx = clamp_in(iw->vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VX,
+                          &clamped);
+        wk->vy = clamp_in(iw->vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VY,
+                          &clamped);
+    }
+    o->clamped_inputs = clamped;
+}
+
+/* Wheel speed and camber clamped (flags: est_wheel_velocity), slip ratio and
+ * slip angle (ISO 8855 / SAE J670) with the low-speed denominator, and the
+ * camber term of the lateral stiffness force; returns TFM_ST_LOW_SPEED or 0. */
+EST_PHASE static uint32_t est_wheel_slip(const tfm_est_t *est, const tfm_est_input_t *in,
+                                         uint32_t w, est_wheel_work_t *wk, est_slip_t *s)
+{
+    const tfm_est_config_t *cfg = &est->cfg;
+    const tfm_est_tables_t *set = &est->set[est->active];
+    const tfm_est_wheel_input_t *iw = &in->wheel[w];
+    const int32_t *raw = wk->raw;
+    int32_t omega = est_clamp(iw->omega_q16, -TFM_EST_OMEGA_MAX_Q16, TFM_EST_OMEGA_MAX_Q16);
+    int32_t camber = est_clamp(iw->camber_q16, -TFM_EST_CAMBER_MAX_Q16, TFM_EST_CAMBER_MAX_Q16);
+    int32_t re_q28 = wk->re_q28;
+    int32_t vx = wk->vx;
     int32_t ax = est_abs(vx);
     uint32_t low = (uint32_t)(ax < cfg->v_low_q16);
     /* d_low is selected only below v_low (<= 5 m/s): from ax clamped there
@@ -299,7 +375,7 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t axl = est_min(ax, cfg->v_low_q16);
     int32_t d_low = est_mulu_b(est_mulu_b(axl, axl, 16u), est->inv_2vlow_q16, 16u) + (cfg->v_low_q16 / 2);
     int32_t D = est_sel(low, d_low, ax);                       /* Q16.16, >= v_low / 2 */
-    status |= (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
+    wk->D = D;
     /* Vsx = Omega re - Vx in Q12.20: |Omega re| <= 600 rad/s x 2 m (2^30.2
      * in Q12.20) and |Vx| <= 200 m/s (2^27.6), so the difference fits int32
      * without saturation */
@@ -307,60 +383,57 @@ static void est_wheel(const tfm_est_t *est, const tfm_est_tables_t *set, const e
     int32_t vsx = (int32_t)vsx64;
     int32_t inv_d = est_recip_d_q28(D);                        /* 1 / D, Q4.28 */
     /* slips in Q8.24 (the linear range at low friction is |kappa| < mu / cx) */
-    int32_t kappa = est_clamp(est_mul(vsx, inv_d, 24u), -EST_ONE_Q24, TFM_EST_KAPPA_MAX_Q16 * 256);
-    int32_t tana = est_clamp(est_mul(vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
+    s->kappa = est_clamp(est_mul(vsx, inv_d, 24u), -EST_ONE_Q24, TFM_EST_KAPPA_MAX_Q16 * 256);
+    s->tan_alpha = est_clamp(est_mul(wk->vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
                              TFM_EST_TAN_ALPHA_MAX_Q16 * 256);
-    s.kappa = kappa;
-    s.tan_alpha = tana;
-    if (cfg->relaxation != 0u) {
-        tfm_est_relax(set, cfg, raw, D, keep, kappa, tana, state, &s);
-        kappa = s.kappa;
-        tana = s.tan_alpha;
-    }
-    s.px = est_mul(cx, kappa, 20u);                          /* Q12.20 */
-    int32_t camber_py = est_mul(cg, camber, 12u);            /* Q12.20 */
-    s.py = est_mul(cy, tana, 20u) - camber_py;               /* Q12.20 */
-    s.opk = EST_ONE_Q16 + est_rsh32(kappa, 8u);              /* Q16.16, >= 0 */
-    s.r = est_recip_opk_q24(s.opk);                          /* Q8.24 */
+    s->camber_py = est_mul(scalar(set, TFM_TABLE_CGAMMA_NORM, raw), camber, 12u); /* Q12.20 */
+    return (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
+}
 
-    /* ---- tire model ---- */
-    if (cfg->model == (uint32_t)TFM_EST_MODEL_TABLE) {
-        s.mu = 0;
-        s.inv3mu = 0;
-        tfm_est_curve(set, &pl, &pm, &s, camber_py, mu_scale, &f, &status);
-    } else {
-        int32_t mus = est_clamp(scalar(set, TFM_TABLE_MU_STATIC, raw), 0, 4 * EST_ONE_Q16);
-        int32_t as = est_clamp(scalar(set, TFM_TABLE_FRICTION_DECAY, raw), 0, EST_ONE_Q16);
-        /* Dugoff: mu = mu0 (1 - As Vs), Vs = D sqrt(kappa^2 + tan^2 alpha) */
-        /* unsaturated products, bounds: D < 2^23.7 (200 m/s), hypot < 2^27.1
-         * (|kappa| <= 4, |tan alpha| <= 7, Q8.24) -> vs < 2^26.8; as <= 1;
-         * mus <= 4, mu_road <= 2 -> < 2^27; dec <= 1 */
-        int32_t vs = est_mulu_b(D, tfm_est_hypot_q16(kappa, tana), 24u);  /* m/s, Q16.16 */
-        int32_t dec = est_max(EST_ONE_Q16 - est_mulu_b(as, vs, 16u), 0);
-        s.mu = est_mulu_b(est_mulu_b(mus, mu_road, 8u), dec, 16u);        /* Q8.24 */
-        s.inv3mu = est_div_u(65536u, 3u * (uint32_t)s.mu, 24);          /* Q16.16 */
-        if (cfg->model == (uint32_t)TFM_EST_MODEL_GIM) {
-            tfm_est_gim(&s, cfg->combine, &f);
-        } else {
-            tfm_est_dugoff(&s, cfg->combine, &f);
-        }
-        f.mz = tfm_est_brush_mz(&s, trail0, cfg->combine);
-    }
-    int32_t util = tfm_est_ellipse(&f, lim_b, lim_d, lim_l);
+/* The brush models' inputs after the (relaxed) slip: the normalized
+ * stiffness forces px = cx kappa, py = cy tan(alpha) - cgamma gamma, 1 / (1 +
+ * kappa), and the model friction mu = mu0 (1 - As Vs) with the sliding speed
+ * Vs = D sqrt(kappa^2 + tan^2 alpha) (Dugoff, Fancher & Segel 1970),
+ * mu0 = MU_STATIC mu_road. */
+EST_PHASE static void est_wheel_brush(const tfm_est_tables_t *set, const est_wheel_work_t *wk,
+                                      est_slip_t *s)
+{
+    const int32_t *raw = wk->raw;
+    int32_t kappa = s->kappa;
+    s->px = est_mul(scalar(set, TFM_TABLE_CX_NORM, raw), kappa, 20u);            /* Q12.20 */
+    s->py = est_mul(scalar(set, TFM_TABLE_CY_NORM, raw), s->tan_alpha, 20u) - s->camber_py; /* Q12.20 */
+    s->opk = EST_ONE_Q16 + est_rsh32(kappa, 8u);              /* Q16.16, >= 0 */
+    s->r = est_recip_opk_q24(s->opk);                         /* Q8.24 */
+    int32_t mus = est_clamp(scalar(set, TFM_TABLE_MU_STATIC, raw), 0, 4 * EST_ONE_Q16);
+    int32_t as = est_clamp(scalar(set, TFM_TABLE_FRICTION_DECAY, raw), 0, EST_ONE_Q16);
+    /* unsaturated products, bounds: D < 2^23.7 (200 m/s), hypot < 2^27.1
+     * (|kappa| <= 4, |tan alpha| <= 7, Q8.24) -> vs < 2^26.8; as <= 1;
+     * mus <= 4, mu_road <= 2 -> < 2^27; dec <= 1 */
+    int32_t vs = est_mulu_b(wk->D, tfm_est_hypot_q16(kappa, s->tan_alpha), 24u); /* m/s, Q16.16 */
+    int32_t dec = est_max(EST_ONE_Q16 - est_mulu_b(as, vs, 16u), 0);
+    s->mu = est_mulu_b(est_mulu_b(mus, wk->mu_road, 8u), dec, 16u);     /* Q8.24 */
+    s->inv3mu = est_div_u(65536u, 3u * (uint32_t)s->mu, 24);           /* Q16.16 */
+}
 
-    /* ---- outputs (zero when an input is invalid) ---- */
-    o->fx_q12 = est_keep(est_mul(f.fx, fz, 24u), keep);
-    o->fy_q12 = est_keep(est_neg(est_mul(f.fy, fz, 24u)), keep);
-    o->mz_q12 = est_keep(est_mul(f.mz, fz, 24u), keep);
+/* The forces and the wheel's remaining outputs (zero when an input is
+ * invalid), status and input flags. */
+EST_PHASE static void est_wheel_outputs(const est_wheel_work_t *wk, const est_slip_t *s,
+                                        const est_force_t *f, int32_t util,
+                                        tfm_est_wheel_output_t *o)
+{
+    const uint32_t keep = est_valid_mask(o->invalid_inputs);
+    const int32_t fz = wk->fz;
+    uint32_t status = o->status;
+    o->fx_q12 = est_keep(est_mul(f->fx, fz, 24u), keep);
+    o->fy_q12 = est_keep(est_neg(est_mul(f->fy, fz, 24u)), keep);
+    o->mz_q12 = est_keep(est_mul(f->mz, fz, 24u), keep);
     o->utilization_q16 = est_keep(util, keep);
-    o->mu_q16 = est_keep(est_rsh32(s.mu, 8u), keep);
-    o->slip_ratio_q16 = est_keep(est_rsh32(kappa, 8u), keep);
-    o->slip_angle_q16 = est_keep(tfm_est_atan_q16(est_rsh32(tana, 8u)), keep);
-    status |= (uint32_t)TFM_ST_INPUT_CLAMPED & (0u - (uint32_t)(clamped != 0u));
+    o->mu_q16 = est_keep(est_rsh32(s->mu, 8u), keep);
+    o->slip_ratio_q16 = est_keep(est_rsh32(s->kappa, 8u), keep);
+    o->slip_angle_q16 = est_keep(tfm_est_atan_q16(est_rsh32(s->tan_alpha, 8u)), keep);
+    status |= (uint32_t)TFM_ST_INPUT_CLAMPED & (0u - (uint32_t)(o->clamped_inputs != 0u));
     status |= (uint32_t)TFM_ST_INPUT_INVALID & ~keep;
     o->status = status;
-    o->clamped_inputs = clamped;
-    o->invalid_inputs = invalid;
 }
 
 void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *out)
@@ -381,17 +454,41 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
     est->pending = 0u;
     const tfm_est_tables_t *set = &est->set[est->active];
 
-    est_vehicle_t veh = {0, 0, 0, 0u, 0u};
-    if (est->cfg.velocity_source == (uint32_t)TFM_EST_VEL_VEHICLE) {
-        veh.vx = clamp_in(in->vehicle_vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16,
-                          TFM_IN_VEH_VX, &veh.clamped);
-        veh.vy = clamp_in(in->vehicle_vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16,
-                          TFM_IN_VEH_VY, &veh.clamped);
-        veh.yaw = clamp_in(in->yaw_rate_q16, -TFM_EST_YAW_MAX_Q16, TFM_EST_YAW_MAX_Q16,
-                           TFM_IN_YAW_RATE, &veh.clamped);
-        veh.invalid = NEED_VEH & ~in->vehicle_valid;
-    }
     for (uint32_t w = 0u; w < TFM_EST_WHEELS; w++) {
-        est_wheel(est, set, &veh, w, &in->wheel[w], &est->state[w], &out->wheel[w]);
+        tfm_est_wheel_output_t *o = &out->wheel[w];
+        est_wheel_work_t wk;
+        {   /* the cells are needed by the sums only (scope: their stack is
+             * reused for the slip and forces below) */
+            est_cells_t cells;
+            int32_t press = est_wheel_inputs(est, in, w, &wk, o);
+            o->status = est_wheel_cells(set, &wk, press, &cells);
+            tfm_est_scalars(set, &cells.load, &cells.mu, &cells.pressure, wk.raw);
+        }
+        est_wheel_limits(est, w, &wk, o);
+        est_wheel_velocity(est, in, w, &wk, o);
+        {
+            est_slip_t s;
+            est_force_t f;
+            o->status |= est_wheel_slip(est, in, w, &wk, &s);
+            if (est->cfg.relaxation != 0u) {
+                tfm_est_relax(set, &est->cfg, &wk, est_valid_mask(o->invalid_inputs),
+                              &est->state[w], &s);
+            }
+            if (est->cfg.model == (uint32_t)TFM_EST_MODEL_TABLE) {
+                s.mu = 0;
+                s.inv3mu = 0;
+                tfm_est_curve(set, &wk, &s, &f, &o->status);
+            } else {
+                est_wheel_brush(set, &wk, &s);
+                if (est->cfg.model == (uint32_t)TFM_EST_MODEL_GIM) {
+                    tfm_est_gim(&s, est->cfg.combine, &f);
+                } else {
+                    tfm_est_dugoff(&s, est->cfg.combine, &f);
+                }
+                f.mz = tfm_est_brush_mz(&s, scalar(set, TFM_TABLE_TRAIL, wk.raw), est->cfg.combine);
+            }
+            int32_t util = tfm_est_ellipse(&f, wk.lim_b, wk.lim_d, wk.lim_l);
+            est_wheel_outputs(&wk, &s, &f, util, o);
+        }
     }
 }

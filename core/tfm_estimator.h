@@ -30,20 +30,21 @@
  * tables, mu_road 0.01 .. 2): worst |dFx|, |dFy| 0.33 % of mu Fz (bound
  * 0.5 %), |dMz| <= 0.46 of its 1 % bound; table mode vs lut_gen's brush at
  * the grid points 0.13 % of mu Fz.
- * Cost (make bench-core, Cortex-M4 -O2, exact counts under qemu): 8,267
- * instructions per 4-wheel step in the default model on hard float (8,279
- * soft; other models 8.5k..9.6k), identical for every input of the test
- * vectors (min == max) and with no data-dependent branch in the step of
- * the default configuration (only configuration / calibration branches; the
- * relaxation option keeps one in a saturation), ~23x fewer than the double
- * reference on an FPU-less M4; stack of the step ~400 B measured (476 B
- * worst over the models), state (tfm_est_t) 504 B on the M4.  Per wheel
- * roughly: scalar tables ~277 (12 trilinear sums at one shared cell, two
- * pressure neighbours per SMLAD on the M4), 3 axis prelookups 210, 9
- * divisions ~300 (1 / D, 1 / (1 + kappa) and those of the ellipse and the
- * atan specialized to their operand ranges), friction ellipse ~210, model
- * ~190, slip-angle atan ~95;
- * the rest clamps, slips, outputs.
+ * Cost (make bench-core, Cortex-M4 -O2, exact counts under qemu): 8,439
+ * instructions per 4-wheel step in the default model (hard and soft float;
+ * other models 8.7k..10.1k), identical for every input of the test vectors
+ * (min == max) and with no data-dependent branch in the step of the default
+ * configuration (only configuration / calibration branches; the relaxation
+ * option keeps one in a saturation), ~23x fewer than the double reference
+ * on an FPU-less M4.  Stack: 248 B for the default model (measured and the
+ * static bound agree), <= 256 B in every configuration of Dugoff and Gim,
+ * 324 B for the table model (tfm_estimator.c: the wheel runs in phases);
+ * state (tfm_est_t) 504 B on the M4.  Per wheel roughly: scalar tables ~277
+ * (12 trilinear sums at one shared cell, two pressure neighbours per SMLAD
+ * on the M4), 3 axis prelookups 210, friction ellipse ~212, Dugoff ~191,
+ * the divisions 1 / D, 1 / (1 + kappa), 1 / (3 mu) and the atan specialized
+ * to their operand ranges; the rest clamps, slips, outputs and the phase
+ * calls (~75).
  * Table peak friction values are taken clamped to [0, 32) (no tire is near
  * 32; it bounds the friction limits so their products cannot overflow).
  * Arithmetic: divisions and square roots are the estimator's own

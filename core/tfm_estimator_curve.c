@@ -13,10 +13,18 @@
  */
 #include "tfm_estimator_priv.h"
 
-void tfm_est_curve(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
-                   const tfm_prelookup_t *p_mu, const est_slip_t *s, int32_t camber_py_q20,
-                   int32_t mu_scale_q24, est_force_t *f, uint32_t *status)
+void tfm_est_curve(const tfm_est_tables_t *set, const est_wheel_work_t *wk, const est_slip_t *s,
+                   est_force_t *f, uint32_t *status)
 {
+    /* the load and road friction cells again (the step's are gone: stack) */
+    tfm_prelookup_t pl = tfm_prelookup(&set->axis[TFM_EST_AXIS_LOAD],
+                                       est_shift_axis(set, TFM_EST_AXIS_LOAD, wk->fz));
+    tfm_prelookup_t pm = tfm_prelookup(&set->axis[TFM_EST_AXIS_MU],
+                                       est_shift_axis(set, TFM_EST_AXIS_MU, wk->mu_road));
+    const tfm_prelookup_t *p_load = &pl;
+    const tfm_prelookup_t *p_mu = &pm;
+    const int32_t mu_scale_q24 = est_mu_scale(set, wk->mu_road);
+    const int32_t camber_py_q20 = s->camber_py;
     const uint32_t sb = EST_SLOT(TFM_TABLE_MUX_BRAKE_CURVE);
     const uint32_t sd = EST_SLOT(TFM_TABLE_MUX_DRIVE_CURVE);
     const uint32_t sy = EST_SLOT(TFM_TABLE_MUY_CURVE);

@@ -415,10 +415,11 @@ typedef struct {
     int32_t tan_alpha; /**< tan(alpha), Q8.24, +-7 */
     int32_t px;        /**< cx kappa, Q12.20 (normalized longitudinal stiffness force) */
     int32_t py;        /**< cy tan(alpha) - cgamma gamma, Q12.20 (internal lateral axis: +tan alpha) */
-    int32_t opk;       /**< 1 + kappa, Q16.16, >= 0 */
     int32_t r;         /**< 1 / (1 + kappa), Q8.24, saturated at 128 */
     int32_t mu;        /**< model friction, Q8.24 */
+    int32_t opk;       /**< 1 + kappa, Q16.16, >= 0 */
     int32_t inv3mu;    /**< 1 / (3 mu), Q16.16, saturated */
+    int32_t camber_py; /**< cgamma gamma, Q12.20 (the camber part of py) */
 } est_slip_t;
 
 /** Normalized forces (per unit Fz) on the internal axes: fx along +kappa,
@@ -429,18 +430,47 @@ typedef struct {
     int32_t mz;  /**< Q8.24, m */
 } est_force_t;
 
+/** One wheel's values passed between the phases of its step (tfm_estimator.c),
+ *  in tfm_est_step's frame (its flags so far are in the wheel's output). */
+typedef struct {
+    int32_t raw[EST_SCALAR_SLOTS]; /**< trilinear sums of the scalar tables (tfm_est_scalars) */
+    int32_t fz;        /**< vertical load, N, Q20.12, 0..TFM_EST_FZ_MAX_Q12 */
+    int32_t mu_road;   /**< road friction potential, Q16.16, 0..2 */
+    int32_t lim_b;     /**< friction limit per unit Fz, braking, Q8.24, >= 0 */
+    int32_t lim_d;     /**< driving, Q8.24, >= 0 */
+    int32_t lim_l;     /**< lateral, Q8.24, >= 0 */
+    int32_t vx;        /**< wheel-centre velocity along the wheel heading, m/s, Q16.16 */
+    int32_t vy;        /**< across the wheel (+ left), m/s, Q16.16 */
+    int32_t D;         /**< slip denominator, m/s, Q16.16, >= v_low / 2 */
+    int32_t re_q28;    /**< rolling radius, m, Q4.28, 0.1..2 */
+} est_wheel_work_t;
+
+/** All ones if no needed input is invalid (invalid = TFM_IN_* bits), else 0:
+ *  the mask that keeps or zeroes the outputs (est_keep). */
+static inline uint32_t est_valid_mask(uint32_t invalid)
+{
+    return 0u - (uint32_t)(invalid == 0u);
+}
+
+/** Road scale of the peak friction, Q8.24, 0..1: mu_road / (lowest mu
+ *  breakpoint) up to 1 (the peaks and curves go to 0 with mu_road). */
+static inline int32_t est_mu_scale(const tfm_est_tables_t *set, int32_t mu_road_q16)
+{
+    return est_min(est_mulu(mu_road_q16, set->inv_mu_lo_q16, 8u), EST_ONE_Q24);
+}
+
 /**
  * First-order relaxation-length dynamics of slip for one 1 ms step
  * (Pacejka 2012, sec. 7.2: sigma dk'/dt + |Vx| k' = |Vx| k, discretized
- * exactly as k' += min(D dt / sigma, 1) (k - k')): kappa and tana (Q8.24)
- * in, the relaxed values out in s->kappa, s->tan_alpha; the state (Q4.28) is
- * advanced, or restarted from 0 when keep is 0 (invalid input).  D is the
- * slip denominator (m/s, Q16.16), sigma the RELAX_X / RELAX_Y tables
- * clamped to relax_min .. 10 m.  (tfm_estimator_slip.c)
+ * exactly as k' += min(D dt / sigma, 1) (k - k')): s->kappa and s->tan_alpha
+ * (Q8.24) in, replaced by the relaxed values; the state (Q4.28) is advanced,
+ * or restarted from 0 when keep is 0 (an invalid input, est_valid_mask).
+ * wk->D is the slip denominator (m/s, Q16.16), sigma the RELAX_X / RELAX_Y
+ * tables (wk->raw) clamped to relax_min .. 10 m.  (tfm_estimator_slip.c)
  */
-void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg, const int32_t *raw,
-                   int32_t D, uint32_t keep, int32_t kappa, int32_t tana,
-                   tfm_est_wheel_state_t *state, est_slip_t *s);
+void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg,
+                   const est_wheel_work_t *wk, uint32_t keep, tfm_est_wheel_state_t *state,
+                   est_slip_t *s);
 
 /** tfm_estimator_dugoff.c */
 void tfm_est_dugoff(const est_slip_t *s, uint32_t combine, est_force_t *f);
@@ -452,9 +482,10 @@ int32_t tfm_est_brush_mz(const est_slip_t *s, int32_t trail0_q16, uint32_t combi
  *  limits in Q8.24); returns utilization Q16.16. */
 int32_t tfm_est_ellipse(est_force_t *f, int32_t fx_lim_brake, int32_t fx_lim_drive,
                         int32_t fy_lim);
-/** tfm_estimator_curve.c: table-curve model; ORs TFM_ST_TABLE_EDGE into *status. */
-void tfm_est_curve(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
-                   const tfm_prelookup_t *p_mu, const est_slip_t *s, int32_t camber_py_q20,
-                   int32_t mu_scale_q24, est_force_t *f, uint32_t *status);
+/** tfm_estimator_curve.c: table-curve model at the wheel's load and road
+ *  friction (wk->fz, wk->mu_road), slip s (camber term s->camber_py); ORs
+ *  TFM_ST_TABLE_EDGE into *status. */
+void tfm_est_curve(const tfm_est_tables_t *set, const est_wheel_work_t *wk, const est_slip_t *s,
+                   est_force_t *f, uint32_t *status);
 
 #endif /* TFM_ESTIMATOR_PRIV_H */

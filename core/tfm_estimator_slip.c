@@ -221,10 +221,14 @@ int32_t tfm_est_hypot_q16(int32_t a, int32_t b)
     return (int32_t)est_umin(h, (uint32_t)INT32_MAX);
 }
 
-void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg, const int32_t *raw,
-                   int32_t D, uint32_t keep, int32_t kappa, int32_t tana,
-                   tfm_est_wheel_state_t *state, est_slip_t *s)
+void tfm_est_relax(const tfm_est_tables_t *set, const tfm_est_config_t *cfg,
+                   const est_wheel_work_t *wk, uint32_t keep, tfm_est_wheel_state_t *state,
+                   est_slip_t *s)
 {
+    const int32_t *raw = wk->raw;
+    const int32_t D = wk->D;
+    const int32_t kappa = s->kappa;
+    const int32_t tana = s->tan_alpha;
     int32_t sgx = est_clamp(tfm_est_scalar(set, EST_SLOT(TFM_TABLE_RELAX_X), raw),
                             cfg->relax_min_q16, 10 * EST_ONE_Q16);
     int32_t sgy = est_clamp(tfm_est_scalar(set, EST_SLOT(TFM_TABLE_RELAX_Y), raw),

@@ -18,10 +18,16 @@ Fails (exit 1) when, reachable from a root:
   - a .su entry is 'dynamic' (alloca / VLA),
   - a function's frame cannot be determined.
 
+--not-called FUNC (repeatable) drops FUNC from the call graph: the figure of
+one configuration of code whose calls the configuration selects (e.g. the
+estimator's default model never calls tfm_est_curve); an upper bound for that
+configuration only, reported as such.
+
 Self-test: scripts/stack_bound.py --self-test (tests/stack/stack_selftest.c:
 recursion, an indirect call, a frame over the bound must each be caught).
 Usage: scripts/stack_bound.py --elf ELF --su-dir DIR... [--bound 512] [--waive ROOT=BYTES]
                               [--root NAME]... [--json OUT] [--allow-indirect F=T,...]
+                              [--not-called FUNC]...
 Prints, per root, the worst-case bytes and the deepest call chain with the
 frame of each function.
 """
@@ -147,6 +153,7 @@ def self_test(cc, objdump):
         (["--root", "root_indirect", "--allow-indirect", "root_indirect=leaf"], True, "leaf"),
         (["--root", "root_big"], False, "root_big: worst case"),
         (["--root", "root_big", "--waive", "root_big=4096"], True, "waived up to 4096"),
+        (["--root", "root_recursive", "--not-called", "rec_b"], True, "root_recursive: worst case"),
     ]
     rc = 0
     for args, must_pass, text in cases:
@@ -165,10 +172,18 @@ def self_test(cc, objdump):
     if f"root_ok: worst case {want} bytes" not in r.stdout:
         rc = 1
         print(f"stack self-test: FAIL: root_ok depth, expected {want}:\n{r.stdout}")
+    # --not-called: the root's own frame only
+    r = subprocess.run([sys.executable, me, "--elf", elf, "--su-dir", tmp, "--objdump", objdump,
+                        "--root", "root_ok", "--not-called", "leaf"], capture_output=True, text=True)
+    want = su["root_ok"][0]
+    if f"root_ok: worst case {want} bytes" not in r.stdout:
+        rc = 1
+        print(f"stack self-test: FAIL: root_ok --not-called leaf, expected {want}:\n{r.stdout}")
     import shutil
     shutil.rmtree(tmp, ignore_errors=True)
-    print(f"stack self-test: {len(cases) + 1} checks "
-          f"{'ok' if rc == 0 else 'FAILED'} (recursion, unresolved indirect call, bound, waiver, depth)")
+    print(f"stack self-test: {len(cases) + 2} checks "
+          f"{'ok' if rc == 0 else 'FAILED'} (recursion, unresolved indirect call, bound, waiver, "
+          "depth, not-called)")
     return rc
 
 
@@ -188,6 +203,8 @@ def main():
     ap.add_argument("--json")
     ap.add_argument("--allow-indirect", action="append", default=[])
     ap.add_argument("--objdump", default="arm-none-eabi-objdump")
+    ap.add_argument("--not-called", action="append", default=[],
+                    help="FUNC: never called in the configuration analysed (dropped)")
     a = ap.parse_args()
     roots = a.root or ["tfm_est_step", "tfm_app_cycle"]
     su = {}
@@ -231,7 +248,7 @@ def main():
             return memo[name]
         own = frame(name)
         f = funcs.get(name, {"calls": set(), "indirect": []})
-        callees = set(f["calls"])
+        callees = set(f["calls"]) - set(a.not_called)
         if f["indirect"]:
             if name in resolved:
                 callees |= set(resolved[name])
@@ -246,7 +263,7 @@ def main():
         memo[name] = (own + best, [name] + chain)
         return memo[name]
 
-    report = {"elf": a.elf, "bound": a.bound, "roots": {}}
+    report = {"elf": a.elf, "bound": a.bound, "not_called": sorted(a.not_called), "roots": {}}
     rc = 0
     for r in roots:
         if r not in funcs:

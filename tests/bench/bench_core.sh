@@ -6,7 +6,8 @@
 #     the double-precision reference (tests/support/tfm_reference.c) on the
 #     same inputs, and the ratio
 #   - stack: deepest byte a step touched (stack paint, m4), and the static
-#     -fstack-usage frame of tfm_est_step + its deepest callee chain
+#     worst case of scripts/stack_bound.py (-fstack-usage + call graph): over
+#     every path, and per model over the paths its configuration takes
 #   - state RAM: sizeof(tfm_est_t) on the M4; flash: linked .text/.rodata of
 #     the core objects the step uses (map file), one table set (the blob)
 #   - host: ns per step (best of 9 rounds)
@@ -59,16 +60,25 @@ state=$(sed -n 's/.*state_bytes \([0-9]*\).*/\1/p' "$tmp/m4-hard.dugoff.out")
 blob=$(sed -n 's/.*table_set_bytes \([0-9]*\).*/\1/p' "$tmp/m4-hard.dugoff.out")
 stack=$(awk '$1 == "m4-hard" && $2 == "dugoff" { print $3 }' "$tmp/stack.rows")
 stack_max=$(awk 'BEGIN { m = 0 } { if ($3 > m) m = $3 } END { print m }' "$tmp/stack.rows")
-# static frame sizes (-fstack-usage) of the step path, m4-hard
-su() { awk -F'\t' -v f="$1" '{ n = split($1, a, ":"); if (a[n] == f) print $2 }' $build/m4-hard/core/*.su | head -1; }
-s_step=$(su tfm_est_step)
-s_chain=0
-for f in tfm_est_ellipse tfm_est_dugoff tfm_est_gim tfm_est_brush_mz tfm_est_curve tfm_est_scalars \
-         tfm_est_atan_q16 tfm_est_hypot_q16 tfm_prelookup tfm_interp3_s16 tfm_isqrt_u64; do
-    s=$(su $f); s=${s:-0}
-    [ "$s" -gt "$s_chain" ] && s_chain=$s
+# static worst case (-fstack-usage frames + the call graph of the bench ELF,
+# scripts/stack_bound.py), m4-hard: every path of tfm_est_step (any
+# configuration), and per model the paths its configuration (the bench's:
+# wheel velocities, relaxation off) can take
+declare -A s_model
+sb() { scripts/stack_bound.py --elf "$build/m4-hard/$prog.elf" --su-dir "$build/m4-hard/core" \
+           --root tfm_est_step --bound 100000 "$@" | awk '/worst case/ { print $5; exit }'; }
+s_static=$(sb)
+cfg_skip="--not-called tfm_est_relax --not-called tfm_est_sincos_q30"
+s_model[dugoff]=$(sb $cfg_skip --not-called tfm_est_curve --not-called tfm_est_gim)
+s_model[dugoff_native]=${s_model[dugoff]}
+s_model[gim]=$(sb $cfg_skip --not-called tfm_est_curve --not-called tfm_est_dugoff)
+s_model[gim_native]=${s_model[gim]}
+s_model[table]=$(sb $cfg_skip --not-called tfm_est_gim --not-called tfm_est_dugoff \
+                 --not-called tfm_est_brush_mz)
+for m in $models; do
+    [ -n "${s_model[$m]}" ] || { echo "bench-core: static stack of $m failed"; fail=1; s_model[$m]=0; }
 done
-s_static=$((s_step + s_chain + 16))
+[ -n "$s_static" ] || { echo "bench-core: static stack failed"; fail=1; s_static=0; }
 # flash: linked code + rodata of the core objects (m4-hard bench ELF map)
 flash=$(awk 'function hex(s,   i, c, v) { v = 0; s = tolower(s); sub(/^0x/, "", s)
         for (i = 1; i <= length(s); i++) { c = index("0123456789abcdef", substr(s, i, 1)) - 1; v = v * 16 + c }
@@ -90,7 +100,7 @@ cpu=$(awk -F': ' '/^model name/ { print $2; exit }' /proc/cpuinfo 2>/dev/null)
 models_json=""
 for m in $models; do
     models_json="$models_json${models_json:+,
-    }\"$m\": {\"m4_soft_insns_min\": ${mn[m4-soft.$m]}, \"m4_soft_insns_max\": ${mx[m4-soft.$m]}, \"m4_hard_insns_min\": ${mn[m4-hard.$m]}, \"m4_hard_insns_max\": ${mx[m4-hard.$m]}, \"host_ns_per_step\": $(host_ns $m), \"m4_stack_bytes\": $(awk -v m="$m" '$1 == "m4-hard" && $2 == m { print $3 }' "$tmp/stack.rows")}"
+    }\"$m\": {\"m4_soft_insns_min\": ${mn[m4-soft.$m]}, \"m4_soft_insns_max\": ${mx[m4-soft.$m]}, \"m4_hard_insns_min\": ${mn[m4-hard.$m]}, \"m4_hard_insns_max\": ${mx[m4-hard.$m]}, \"host_ns_per_step\": $(host_ns $m), \"m4_stack_bytes\": $(awk -v m="$m" '$1 == "m4-hard" && $2 == m { print $3 }' "$tmp/stack.rows"), \"m4_stack_bytes_static\": ${s_model[$m]}}"
 done
 cat >"$out/core.json" <<JSON
 {
@@ -112,7 +122,8 @@ cat >"$out/core.json" <<JSON
   "host_cpu": "$cpu",
   "stack_bytes": $stack,
   "stack_bytes_max_over_models": $stack_max,
-  "stack_bytes_static_estimate": $s_static,
+  "stack_bytes_static": ${s_model[dugoff]},
+  "stack_bytes_static_any_configuration": $s_static,
   "state_bytes": $state,
   "flash_core_code_bytes": $flash,
   "flash_table_set_bytes": $blob,
@@ -132,8 +143,8 @@ for m in $models; do
 done
 printf '%-16s %14s %14s %14s %14s %12s\n' "ref (double)" "${mn[m4-soft.refd]}" "${mx[m4-soft.refd]}" "${mn[m4-hard.refd]}" "${mx[m4-hard.refd]}" "$(host_ns refd)"
 printf 'reference / fixed point (default model, mean): soft %s x, hard %s x\n' "$ratio_soft" "$ratio_hard"
-printf 'stack %s B measured (max over models %s B, static estimate %s B); state %s B; flash: core code %s B, table set %s B\n' \
-    "$stack" "$stack_max" "$s_static" "$state" "$flash" "$blob"
+printf 'stack %s B measured, %s B static (max over models %s B measured; static any configuration %s B); state %s B; flash: core code %s B, table set %s B\n' \
+    "$stack" "${s_model[dugoff]}" "$stack_max" "$s_static" "$state" "$flash" "$blob"
 printf 'goals: <= 1000 insns/step, stack <= 256 B, state <= 512 B -> %s\n' "$out/core.json"
 } | tee "$out/core.txt"
 exit $fail
