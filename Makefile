@@ -373,7 +373,7 @@ check: deps-check deps-target
 # lists roots measured over the bound (open items, README): they pass up to the
 # written figure, never above it (none now). Then the estimator's goal (issue 4):
 # tfm_est_step <= 256 bytes in every configuration of the Dugoff and Gim models
-# (default included; the table model's tfm_est_curve is --not-called: 324 bytes).
+# (default included; the table model's tfm_est_curve is --not-called: 316 bytes).
 # make coverage / test-coverage: build/host-cov/ (-O0 --coverage; TFM_TEST_SANITIZED
 # shrinks the long random loops as in host-san), tests/core + tests/can, gcovr on
 # core/ and can/ -> build/coverage/; the gate (100 % lines, 95 % branches) covers

@@ -38,7 +38,7 @@
  * option keeps one in a saturation), ~23x fewer than the double reference
  * on an FPU-less M4.  Stack: 248 B for the default model (measured and the
  * static bound agree), <= 256 B in every configuration of Dugoff and Gim,
- * 324 B for the table model (tfm_estimator.c: the wheel runs in phases);
+ * 316 B for the table model (tfm_estimator.c: the wheel runs in phases);
  * state (tfm_est_t) 504 B on the M4.  Per wheel roughly: scalar tables ~277
  * (12 trilinear sums at one shared cell, two pressure neighbours per SMLAD
  * on the M4), 3 axis prelookups 210, friction ellipse ~212, Dugoff ~191,

@@ -29,25 +29,33 @@ void tfm_est_curve(const tfm_est_tables_t *set, const est_wheel_work_t *wk, cons
     const uint32_t sd = EST_SLOT(TFM_TABLE_MUX_DRIVE_CURVE);
     const uint32_t sy = EST_SLOT(TFM_TABLE_MUY_CURVE);
     const uint32_t st = EST_SLOT(TFM_TABLE_TRAIL_CURVE);
-    int32_t ak = est_rsh32(est_abs(s->kappa), 8u);                   /* Q16.16 */
-    int32_t aa = tfm_est_atan_q16(est_rsh32(est_abs(s->tan_alpha), 8u));
-    tfm_prelookup_t pk = tfm_prelookup(&set->axis[TFM_EST_AXIS_SLIP_RATIO],
-                                       est_shift_cal(ak, set->axis_shift[TFM_EST_AXIS_SLIP_RATIO]));
-    tfm_prelookup_t pa = tfm_prelookup(&set->axis[TFM_EST_AXIS_SLIP_ANGLE],
-                                       est_shift_cal(aa, set->axis_shift[TFM_EST_AXIS_SLIP_ANGLE]));
-    int32_t mxb = est_shift_cal(tfm_interp3_s16(set->data[sb], set->n_mu, set->n_sr, p_load, p_mu, &pk),
-                            set->shift[sb]);
-    int32_t mxd = est_shift_cal(tfm_interp3_s16(set->data[sd], set->n_mu, set->n_sr, p_load, p_mu, &pk),
-                            set->shift[sd]);
-    int32_t muy = est_shift_cal(tfm_interp3_s16(set->data[sy], set->n_mu, set->n_sa, p_load, p_mu, &pa),
-                            set->shift[sy]);
-    int32_t trail = est_shift_cal(tfm_interp3_s16(set->data[st], set->n_mu, set->n_sa, p_load, p_mu, &pa),
-                              set->shift[st]);
-    uint32_t neg_k = (uint32_t)(s->kappa < 0);
-    int32_t mux = est_sel(neg_k, mxb, mxd);
-    f->fx = est_signed(est_mulu_q16(est_max(mux, 0), mu_scale_q24), neg_k);       /* Q8.24 */
-    f->fy = est_signed(est_mulu_q16(est_max(muy, 0), mu_scale_q24), (uint32_t)(s->tan_alpha < 0));
-    f->fy = f->fy - (camber_py_q20 * 16);
-    f->mz = est_mul_q16(est_max(trail, 0), f->fy); /* Q8.24 */
-    *status |= (uint32_t)TFM_ST_TABLE_EDGE & (0u - (uint32_t)((pk.clamped | pa.clamped) != 0u));
+    uint32_t edge;
+    {   /* longitudinal: the braking or driving curve at |kappa| (each cell in
+         * its own scope: their stack is shared) */
+        int32_t ak = est_rsh32(est_abs(s->kappa), 8u);               /* Q16.16 */
+        tfm_prelookup_t pk = tfm_prelookup(&set->axis[TFM_EST_AXIS_SLIP_RATIO],
+                                           est_shift_cal(ak, set->axis_shift[TFM_EST_AXIS_SLIP_RATIO]));
+        int32_t mxb = est_shift_cal(tfm_interp3_s16(set->data[sb], set->n_mu, set->n_sr, p_load, p_mu,
+                                                    &pk), set->shift[sb]);
+        int32_t mxd = est_shift_cal(tfm_interp3_s16(set->data[sd], set->n_mu, set->n_sr, p_load, p_mu,
+                                                    &pk), set->shift[sd]);
+        uint32_t neg_k = (uint32_t)(s->kappa < 0);
+        int32_t mux = est_sel(neg_k, mxb, mxd);
+        f->fx = est_signed(est_mulu_q16(est_max(mux, 0), mu_scale_q24), neg_k);   /* Q8.24 */
+        edge = pk.clamped;
+    }
+    {   /* lateral and the trail at |alpha| */
+        int32_t aa = tfm_est_atan_q16(est_rsh32(est_abs(s->tan_alpha), 8u));
+        tfm_prelookup_t pa = tfm_prelookup(&set->axis[TFM_EST_AXIS_SLIP_ANGLE],
+                                           est_shift_cal(aa, set->axis_shift[TFM_EST_AXIS_SLIP_ANGLE]));
+        int32_t muy = est_shift_cal(tfm_interp3_s16(set->data[sy], set->n_mu, set->n_sa, p_load, p_mu,
+                                                    &pa), set->shift[sy]);
+        int32_t trail = est_shift_cal(tfm_interp3_s16(set->data[st], set->n_mu, set->n_sa, p_load,
+                                                      p_mu, &pa), set->shift[st]);
+        f->fy = est_signed(est_mulu_q16(est_max(muy, 0), mu_scale_q24), (uint32_t)(s->tan_alpha < 0));
+        f->fy = f->fy - (camber_py_q20 * 16);
+        f->mz = est_mul_q16(est_max(trail, 0), f->fy); /* Q8.24 */
+        edge |= pa.clamped;
+    }
+    *status |= (uint32_t)TFM_ST_TABLE_EDGE & (0u - (uint32_t)(edge != 0u));
 }
