@@ -310,12 +310,10 @@ EST_PHASE static void est_wheel_limits(const tfm_est_t *est, uint32_t w, est_whe
     o->rolling_radius_q16 = est_keep(est_rsh32(re_q28, 12u), keep);    /* re_q28 in (0, 2^30] */
 }
 
-/* The wheel's kinematic inputs clamped and flagged (wheel speed, camber:
- * their values again in est_wheel_slip; the vehicle inputs' flags:
- * est_wheel_inputs), and the wheel-centre velocity in the
- * wheel frame, m/s, Q16.16: the wheel inputs clamped to +-TFM_EST_SPEED_MAX,
- * or from the vehicle motion, the wheel position and the steer angle,
- * clamped to twice that. */
+/* The wheel-centre velocity in the wheel frame, m/s, Q16.16, its inputs
+ * clamped and flagged: the wheel inputs clamped to +-TFM_EST_SPEED_MAX, or
+ * from the vehicle motion (flags: est_wheel_inputs), the wheel position and
+ * the steer angle, clamped to twice that. */
 EST_PHASE static void est_wheel_velocity(const tfm_est_t *est, const tfm_est_input_t *in,
                                          uint32_t w, est_wheel_work_t *wk,
                                          tfm_est_wheel_output_t *o)
@@ -323,10 +321,6 @@ EST_PHASE static void est_wheel_velocity(const tfm_est_t *est, const tfm_est_inp
     const tfm_est_config_t *cfg = &est->cfg;
     const tfm_est_wheel_input_t *iw = &in->wheel[w];
     uint32_t clamped = o->clamped_inputs;
-    (void)clamp_in(iw->omega_q16, -TFM_EST_OMEGA_MAX_Q16, TFM_EST_OMEGA_MAX_Q16, TFM_IN_OMEGA,
-                   &clamped);
-    (void)clamp_in(iw->camber_q16, -TFM_EST_CAMBER_MAX_Q16, TFM_EST_CAMBER_MAX_Q16, TFM_IN_CAMBER,
-                   &clamped);
     if (cfg->velocity_source == (uint32_t)TFM_EST_VEL_VEHICLE) {
         int32_t sn;
         int32_t cs;
@@ -353,18 +347,23 @@ EST_PHASE static void est_wheel_velocity(const tfm_est_t *est, const tfm_est_inp
     o->clamped_inputs = clamped;
 }
 
-/* Wheel speed and camber clamped (flags: est_wheel_velocity), slip ratio and
- * slip angle (ISO 8855 / SAE J670) with the low-speed denominator, and the
- * camber term of the lateral stiffness force; returns TFM_ST_LOW_SPEED or 0. */
+/* Wheel speed and camber clamped and flagged, slip ratio and slip angle
+ * (ISO 8855 / SAE J670) with the low-speed denominator, and the camber term
+ * of the lateral stiffness force; returns TFM_ST_LOW_SPEED or 0. */
 EST_PHASE static uint32_t est_wheel_slip(const tfm_est_t *est, const tfm_est_input_t *in,
-                                         uint32_t w, est_wheel_work_t *wk, est_slip_t *s)
+                                         uint32_t w, est_wheel_work_t *wk, est_slip_t *s,
+                                         tfm_est_wheel_output_t *o)
 {
     const tfm_est_config_t *cfg = &est->cfg;
     const tfm_est_tables_t *set = &est->set[est->active];
     const tfm_est_wheel_input_t *iw = &in->wheel[w];
     const int32_t *raw = wk->raw;
-    int32_t omega = est_clamp(iw->omega_q16, -TFM_EST_OMEGA_MAX_Q16, TFM_EST_OMEGA_MAX_Q16);
-    int32_t camber = est_clamp(iw->camber_q16, -TFM_EST_CAMBER_MAX_Q16, TFM_EST_CAMBER_MAX_Q16);
+    uint32_t clamped = o->clamped_inputs;
+    int32_t omega = clamp_in(iw->omega_q16, -TFM_EST_OMEGA_MAX_Q16, TFM_EST_OMEGA_MAX_Q16,
+                             TFM_IN_OMEGA, &clamped);
+    int32_t camber = clamp_in(iw->camber_q16, -TFM_EST_CAMBER_MAX_Q16, TFM_EST_CAMBER_MAX_Q16,
+                              TFM_IN_CAMBER, &clamped);
+    o->clamped_inputs = clamped;
     int32_t re_q28 = wk->re_q28;
     int32_t vx = wk->vx;
     int32_t ax = est_abs(vx);
@@ -469,7 +468,7 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
         {
             est_slip_t s;
             est_force_t f;
-            o->status |= est_wheel_slip(est, in, w, &wk, &s);
+            o->status |= est_wheel_slip(est, in, w, &wk, &s, o);
             if (est->cfg.relaxation != 0u) {
                 tfm_est_relax(set, &est->cfg, &wk, est_valid_mask(o->invalid_inputs),
                               &est->state[w], &s);
