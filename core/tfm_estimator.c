@@ -191,7 +191,7 @@ static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw
  * phase: 248 bytes for the default model, <= 256 for every configuration
  * of Dugoff and Gim (make test checks it; the table model: 316), where the
  * whole wheel in one function spilled ~150 bytes of temporaries (400).  The
- * price is the calls: +292 M4 instructions per 4-wheel step (make
+ * price is the calls: +252 M4 instructions per 4-wheel step (make
  * bench-core).  On the host the phases are inlined (no stack goal there).
  * Each phase is constant time; which phases run depends on the
  * configuration only.

@@ -30,9 +30,9 @@
  * tables, mu_road 0.01 .. 2): worst |dFx|, |dFy| 0.33 % of mu Fz (bound
  * 0.5 %), |dMz| <= 0.46 of its 1 % bound; table mode vs lut_gen's brush at
  * the grid points 0.13 % of mu Fz.
- * Cost (make bench-core, Cortex-M4 -O2, exact counts under qemu): 8,439
+ * Cost (make bench-core, Cortex-M4 -O2, exact counts under qemu): 8,395
  * instructions per 4-wheel step in the default model (hard and soft float;
- * other models 8.7k..10.1k), identical for every input of the test vectors
+ * other models 8.6k..10.0k), identical for every input of the test vectors
  * (min == max) and with no data-dependent branch in the step of the default
  * configuration (only configuration / calibration branches; the relaxation
  * option keeps one in a saturation), ~23x fewer than the double reference
