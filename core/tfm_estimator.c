@@ -178,8 +178,9 @@ static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw
  *   est_wheel_cells    grid cells of the scalar tables    } cells: block 1
  *   tfm_est_scalars    their trilinear sums (wk.raw)      }
  *   est_wheel_limits   rolling radius, friction limits, the table-only outputs
- *   est_wheel_velocity the kinematic inputs' flags, wheel-centre velocity
- *   est_wheel_slip     slip ratio / angle, low speed      } slip s and
+ *   est_wheel_velocity wheel-centre velocity in the wheel frame
+ *   est_wheel_slip     wheel speed, camber; slip ratio    } slip s and
+ *                      and angle, low-speed denominator   }
  *   [tfm_est_relax]    relaxation (configured)            } forces f:
  *   est_wheel_brush + tfm_est_dugoff / tfm_est_gim        } block 2
  *     + tfm_est_brush_mz, or tfm_est_curve (table model)  }
