@@ -35,7 +35,10 @@ WARN := -std=c11 -Wall -Wextra -Wconversion -Wsign-conversion -Wshadow \
 INCLUDES := -Icore -Ican -Ihal -Ifirmware -Ilut_gen -Ihost_sim -Itests/support
 DEPFLAGS := -MMD -MP
 
-HOST_CFLAGS := $(WARN) -O2 -g $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L
+# TFM_EST_INLINE_PHASES: the estimator's per-wheel phases inlined (speed) in the
+# host programs; every other build keeps them separate functions (small stack,
+# the ECU's form: core/tfm_estimator.c), the sanitizer and coverage runs included
+HOST_CFLAGS := $(WARN) -O2 -g $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L -DTFM_EST_INLINE_PHASES=1
 SAN_CFLAGS  := $(WARN) -O1 -g -fno-omit-frame-pointer \
                -fsanitize=address,undefined -fno-sanitize-recover=all \
                $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L -DTFM_TEST_SANITIZED=1
@@ -302,7 +305,7 @@ test-lut-cli: deps-py $(BUILD)/host/bin/lut_gen
 # program and test stays GCC; make fuzz uses the same clang.
 FAST_CC ?= clang
 FAST_AR ?= llvm-ar
-FAST_CFLAGS := $(WARN) -O2 -g -flto=thin $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L
+FAST_CFLAGS := $(WARN) -O2 -g -flto=thin $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L -DTFM_EST_INLINE_PHASES=1
 FAST_LDFLAGS := -O2 -flto=thin -fuse-ld=lld
 $(BUILD)/host-fast/%.o: %.c | deps-fast
 	@mkdir -p $(@D)

@@ -193,12 +193,24 @@ static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw
  * of Dugoff and Gim (make test checks it; the table model: 316), where the
  * whole wheel in one function spilled ~150 bytes of temporaries (400).  The
  * price is the calls: +252 M4 instructions per 4-wheel step (make
- * bench-core).  On the host the phases are inlined (no stack goal there).
+ * bench-core).  The host builds inline the phases (EST_PHASE below).
  * Each phase is constant time; which phases run depends on the
  * configuration only.
  */
-#if defined(TFM_TARGET_M4)
+/* EST_PHASE keeps a phase its own function (noinline; noclone keeps gcc
+ * from passing a struct's fields as extra stack arguments to a clone): the
+ * small-stack form, the default for every target built by gcc or clang.
+ * The host builds define TFM_EST_INLINE_PHASES (Makefile: build/host and
+ * build/host-fast) to inline them for speed; other compilers inline at
+ * will (the stack bound then is theirs to check). */
+#if defined(TFM_EST_INLINE_PHASES)
+#define EST_PHASE
+#elif defined(__GNUC__) && defined(__has_attribute)
+#if __has_attribute(noclone)
 #define EST_PHASE __attribute__((noinline, noclone))
+#else
+#define EST_PHASE __attribute__((noinline))
+#endif
 #else
 #define EST_PHASE
 #endif
