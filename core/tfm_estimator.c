@@ -361,11 +361,11 @@ EST_PHASE static void est_wheel_velocity(const tfm_est_t *est, const tfm_est_inp
 }
 
 /* Wheel speed and camber clamped and flagged, slip ratio and slip angle
- * (ISO 8855 / SAE J670) with the low-speed denominator, and the camber term
- * of the lateral stiffness force; returns TFM_ST_LOW_SPEED or 0. */
-EST_PHASE static uint32_t est_wheel_slip(const tfm_est_t *est, const tfm_est_input_t *in,
-                                         uint32_t w, est_wheel_work_t *wk, est_slip_t *s,
-                                         tfm_est_wheel_output_t *o)
+ * (ISO 8855 / SAE J670) with the low-speed denominator (flagged
+ * TFM_ST_LOW_SPEED), and the camber term of the lateral stiffness force. */
+EST_PHASE static void est_wheel_slip(const tfm_est_t *est, const tfm_est_input_t *in,
+                                     uint32_t w, est_wheel_work_t *wk, est_slip_t *s,
+                                     tfm_est_wheel_output_t *o)
 {
     const tfm_est_config_t *cfg = &est->cfg;
     const tfm_est_tables_t *set = &est->set[est->active];
@@ -399,7 +399,7 @@ EST_PHASE static uint32_t est_wheel_slip(const tfm_est_t *est, const tfm_est_inp
     s->tan_alpha = est_clamp(est_mul(wk->vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
                              TFM_EST_TAN_ALPHA_MAX_Q16 * 256);
     s->camber_py = est_mul(scalar(set, TFM_TABLE_CGAMMA_NORM, raw), camber, 12u); /* Q12.20 */
-    return (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
+    o->status |= (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
 }
 
 /* The brush models' inputs after the (relaxed) slip: the normalized
@@ -481,7 +481,7 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
         {
             est_slip_t s;
             est_force_t f;
-            o->status |= est_wheel_slip(est, in, w, &wk, &s, o);
+            est_wheel_slip(est, in, w, &wk, &s, o);
             if (est->cfg.relaxation != 0u) {
                 tfm_est_relax(set, &est->cfg, &wk, est_valid_mask(o->invalid_inputs),
                               &est->state[w], &s);
