@@ -21,8 +21,6 @@ void tfm_est_curve(const tfm_est_tables_t *set, const est_wheel_work_t *wk, cons
                                        est_shift_axis(set, TFM_EST_AXIS_LOAD, wk->fz));
     tfm_prelookup_t pm = tfm_prelookup(&set->axis[TFM_EST_AXIS_MU],
                                        est_shift_axis(set, TFM_EST_AXIS_MU, wk->mu_road));
-    const tfm_prelookup_t *p_load = &pl;
-    const tfm_prelookup_t *p_mu = &pm;
     const int32_t mu_scale_q24 = est_mu_scale(set, wk->mu_road);
     const int32_t camber_py_q20 = s->camber_py;
     const uint32_t sb = EST_SLOT(TFM_TABLE_MUX_BRAKE_CURVE);
@@ -35,10 +33,10 @@ void tfm_est_curve(const tfm_est_tables_t *set, const est_wheel_work_t *wk, cons
         int32_t ak = est_rsh32(est_abs(s->kappa), 8u);               /* Q16.16 */
         tfm_prelookup_t pk = tfm_prelookup(&set->axis[TFM_EST_AXIS_SLIP_RATIO],
                                            est_shift_cal(ak, set->axis_shift[TFM_EST_AXIS_SLIP_RATIO]));
-        int32_t mxb = est_shift_cal(tfm_interp3_s16(set->data[sb], set->n_mu, set->n_sr, p_load, p_mu,
-                                                    &pk), set->shift[sb]);
-        int32_t mxd = est_shift_cal(tfm_interp3_s16(set->data[sd], set->n_mu, set->n_sr, p_load, p_mu,
-                                                    &pk), set->shift[sd]);
+        int32_t mxb = est_shift_cal(tfm_interp3_s16(set->data[sb], set->n_mu, set->n_sr, &pl, &pm, &pk),
+                                    set->shift[sb]);
+        int32_t mxd = est_shift_cal(tfm_interp3_s16(set->data[sd], set->n_mu, set->n_sr, &pl, &pm, &pk),
+                                    set->shift[sd]);
         uint32_t neg_k = (uint32_t)(s->kappa < 0);
         int32_t mux = est_sel(neg_k, mxb, mxd);
         f->fx = est_signed(est_mulu_q16(est_max(mux, 0), mu_scale_q24), neg_k);   /* Q8.24 */
@@ -48,10 +46,10 @@ void tfm_est_curve(const tfm_est_tables_t *set, const est_wheel_work_t *wk, cons
         int32_t aa = tfm_est_atan_q16(est_rsh32(est_abs(s->tan_alpha), 8u));
         tfm_prelookup_t pa = tfm_prelookup(&set->axis[TFM_EST_AXIS_SLIP_ANGLE],
                                            est_shift_cal(aa, set->axis_shift[TFM_EST_AXIS_SLIP_ANGLE]));
-        int32_t muy = est_shift_cal(tfm_interp3_s16(set->data[sy], set->n_mu, set->n_sa, p_load, p_mu,
-                                                    &pa), set->shift[sy]);
-        int32_t trail = est_shift_cal(tfm_interp3_s16(set->data[st], set->n_mu, set->n_sa, p_load,
-                                                      p_mu, &pa), set->shift[st]);
+        int32_t muy = est_shift_cal(tfm_interp3_s16(set->data[sy], set->n_mu, set->n_sa, &pl, &pm, &pa),
+                                    set->shift[sy]);
+        int32_t trail = est_shift_cal(tfm_interp3_s16(set->data[st], set->n_mu, set->n_sa, &pl, &pm, &pa),
+                                      set->shift[st]);
         f->fy = est_signed(est_mulu_q16(est_max(muy, 0), mu_scale_q24), (uint32_t)(s->tan_alpha < 0));
         f->fy = f->fy - (camber_py_q20 * 16);
         f->mz = est_mul_q16(est_max(trail, 0), f->fy); /* Q8.24 */
