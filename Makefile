@@ -375,8 +375,8 @@ check: deps-check deps-target
 # fails (--self-test first proves it on tests/stack/stack_selftest.c). STACK_WAIVE
 # lists roots measured over the bound (open items, README): they pass up to the
 # written figure, never above it (none now). Then the estimator's goal (issue 4):
-# tfm_est_step <= 256 bytes in every configuration of the Dugoff and Gim models
-# (default included; the table model's tfm_est_curve is --not-called: 316 bytes).
+# tfm_est_step <= 256 bytes over every path, i.e. in every configuration (each
+# model, velocity source, relaxation on or off).
 # make coverage / test-coverage: build/host-cov/ (-O0 --coverage; TFM_TEST_SANITIZED
 # shrinks the long random loops as in host-san), tests/core + tests/can, gcovr on
 # core/ and can/ -> build/coverage/; the gate (100 % lines, 95 % branches) covers
@@ -390,18 +390,16 @@ test-reliability: test-stack test-coverage
 
 STACK_ELF   := $(BUILD)/m4-soft/tests/target/vec_firmware.elf
 STACK_BOUND := 512
-STACK_BOUND_EST_BRUSH := 256
-STACK_EST_BRUSH_NOT_CALLED := tfm_est_curve
+STACK_BOUND_EST := 256
 STACK_WAIVE :=
 test-stack: deps-target $(STACK_ELF) $(M4_LIBS)
 	@scripts/stack_bound.py --self-test
 	@scripts/stack_bound.py --elf $(STACK_ELF) --bound $(STACK_BOUND) \
 	    $(foreach d,$(M4_LIB_DIRS),--su-dir $(BUILD)/m4-soft/$(d)) \
 	    $(addprefix --waive ,$(STACK_WAIVE)) --json $(BUILD)/stack/stack.json
-	@scripts/stack_bound.py --elf $(STACK_ELF) --bound $(STACK_BOUND_EST_BRUSH) \
+	@scripts/stack_bound.py --elf $(STACK_ELF) --bound $(STACK_BOUND_EST) \
 	    $(foreach d,$(M4_LIB_DIRS),--su-dir $(BUILD)/m4-soft/$(d)) --root tfm_est_step \
-	    $(addprefix --not-called ,$(STACK_EST_BRUSH_NOT_CALLED)) \
-	    --json $(BUILD)/stack/stack_est_brush.json
+	    --json $(BUILD)/stack/stack_est.json
 
 COV_CFLAGS := $(WARN) -O0 -g --coverage $(DEPFLAGS) $(INCLUDES) \
               -D_POSIX_C_SOURCE=200809L -DTFM_TEST_SANITIZED=1
@@ -423,7 +421,7 @@ COV_GATE_FILES := core/tfm_crc32.c core/tfm_fixp.c core/tfm_interp.c core/tfm_bl
     core/tfm_estimator_curve.c \
     core/tfm_estimator_dugoff.c core/tfm_estimator_ellipse.c core/tfm_estimator_gim.c \
     core/tfm_estimator_slip.c core/tfm_estimator.c core/tfm_estimator_tables.c \
-    core/tfm_estimator_priv.h core/tfm_interp_prelookup.h
+    core/tfm_estimator_priv.h core/tfm_estimator_sums.h core/tfm_interp_prelookup.h
 coverage: deps-test deps-cov $(COV_TESTS)
 	@scripts/coverage.sh $(BUILD) $(COV_TESTS)
 test-coverage: deps-test deps-cov $(COV_TESTS)

@@ -175,24 +175,27 @@ static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw
  * One wheel's step runs in phases, each its own function on Cortex-M4,
  * called in this order by tfm_est_step with the wheel's est_wheel_work_t:
  *   est_wheel_inputs   load, road friction, pressure; validity
- *   est_wheel_cells    grid cells of the scalar tables    } cells: block 1
- *   tfm_est_scalars    their trilinear sums (wk.raw)      }
+ *   est_wheel_cells    grid cells: the (load, road friction) } cells: block 1
+ *                      cell of every table (wk.lm) and the   }
+ *                      pressure cell of the scalar tables    }
+ *   tfm_est_scalars    their trilinear sums (wk.raw)         }
  *   est_wheel_limits   rolling radius, friction limits, the table-only outputs
- *   est_wheel_velocity wheel-centre velocity in the wheel frame
- *   est_wheel_slip     wheel speed, camber; slip ratio    } slip s and
- *                      and angle, low-speed denominator   }
- *   [tfm_est_relax]    relaxation (configured)            } forces f:
- *   est_wheel_brush + tfm_est_dugoff / tfm_est_gim        } block 2
- *     + tfm_est_brush_mz, or tfm_est_curve (table model)  }
- *   tfm_est_ellipse, est_wheel_outputs                    }
+ *   est_wheel_slip     wheel-centre velocity, wheel speed,   } slip s and
+ *                      camber; slip ratio and angle, low-    } forces f:
+ *                      speed denominator                     } block 2
+ *   [tfm_est_relax]    relaxation (configured), then the slip angle (atan)
+ *   est_wheel_brush + tfm_est_dugoff / tfm_est_gim           }
+ *     + tfm_est_brush_mz, or tfm_est_curve_fx + _fy (table   }
+ *     model, on the cell wk.lm: no second lookup of it)      }
+ *   tfm_est_ellipse, est_wheel_outputs                       }
  * A phase's temporaries live in its own frame and are gone when the next
  * one runs; what passes between phases is named in est_wheel_work_t, the
  * slip and forces (blocks 1 and 2 share their stack), and the flags in the
- * wheel's output.  So the deepest stack is tfm_est_step's frame plus one
- * phase: 248 bytes for the default model, <= 256 for every configuration
- * of Dugoff and Gim (make test checks it; the table model: 316), where the
+ * wheel's output.  So the deepest stack is tfm_est_step's frame (192 bytes)
+ * plus one phase (<= 64): 248 bytes for the default model, <= 256 in every
+ * configuration (make test checks it; the table model 256), where the
  * whole wheel in one function spilled ~150 bytes of temporaries (400).  The
- * price is the calls: +252 M4 instructions per 4-wheel step (make
+ * price is the calls: ~+250 M4 instructions per 4-wheel step (make
  * bench-core).  The host builds inline the phases (EST_PHASE below).
  * Each phase is constant time; which phases run depends on the
  * configuration only.
@@ -215,7 +218,8 @@ static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw
 #define EST_PHASE
 #endif
 
-/** The three grid cells of the scalar tables (load, road friction, pressure). */
+/** The three grid cells of the scalar tables (load, road friction, pressure):
+ *  est_wheel_cells' result, read by est_lm_cell and tfm_est_scalars. */
 typedef struct {
     tfm_prelookup_t load;
     tfm_prelookup_t mu;
@@ -257,10 +261,11 @@ EST_PHASE static int32_t est_wheel_inputs(const tfm_est_t *est, const tfm_est_in
     return press;
 }
 
-/* The grid cells of the scalar tables at the wheel's load, road friction
- * and pressure (kPa, Q16.16); returns TFM_ST_TABLE_EDGE if an input is
- * beyond its axis, else 0. */
-EST_PHASE static uint32_t est_wheel_cells(const tfm_est_tables_t *set, const est_wheel_work_t *wk,
+/* The grid cells at the wheel's load, road friction and pressure (kPa,
+ * Q16.16): the (load, road friction) cell of every table into wk->lm (the
+ * curve tables read it too), the pressure cell of the scalar tables into
+ * cells; returns TFM_ST_TABLE_EDGE if an input is beyond its axis, else 0. */
+EST_PHASE static uint32_t est_wheel_cells(const tfm_est_tables_t *set, est_wheel_work_t *wk,
                                           int32_t press, est_cells_t *cells)
 {
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_LOAD],
@@ -269,6 +274,7 @@ EST_PHASE static uint32_t est_wheel_cells(const tfm_est_tables_t *set, const est
                        est_shift_axis(set, TFM_EST_AXIS_MU, wk->mu_road), &cells->mu);
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_PRESSURE],
                        est_shift_axis(set, TFM_EST_AXIS_PRESSURE, press), &cells->pressure);
+    est_lm_cell(&cells->load, &cells->mu, set->n_mu, &wk->lm);
     return (uint32_t)TFM_ST_TABLE_EDGE &
            (0u - (uint32_t)((cells->load.clamped | cells->mu.clamped | cells->pressure.clamped) != 0u));
 }
@@ -323,22 +329,22 @@ EST_PHASE static void est_wheel_limits(const tfm_est_t *est, uint32_t w, est_whe
     o->rolling_radius_q16 = est_keep(est_rsh32(re_q28, 12u), keep);    /* re_q28 in (0, 2^30] */
 }
 
-/* The wheel-centre velocity in the wheel frame, m/s, Q16.16, its inputs
- * clamped and flagged: the wheel inputs clamped to +-TFM_EST_SPEED_MAX, or
- * from the vehicle motion (flags: est_wheel_inputs), the wheel position and
- * the steer angle, clamped to twice that. */
-EST_PHASE static void est_wheel_velocity(const tfm_est_t *est, const tfm_est_input_t *in,
-                                         uint32_t w, est_wheel_work_t *wk,
-                                         tfm_est_wheel_output_t *o)
+/* The wheel-centre velocity in the wheel frame, m/s, Q16.16 (vx along the
+ * wheel heading, vy across it, + left), its inputs clamped and flagged: the
+ * wheel inputs clamped to +-TFM_EST_SPEED_MAX, or from the vehicle motion
+ * (flags: est_wheel_inputs), the wheel position and the steer angle, clamped
+ * to twice that.  Part of the slip phase (inline: the velocity stays in
+ * registers). */
+static inline void est_wheel_velocity(const tfm_est_config_t *cfg, const tfm_est_input_t *in,
+                                      uint32_t w, int32_t *vx_q16, int32_t *vy_q16,
+                                      uint32_t *clamped)
 {
-    const tfm_est_config_t *cfg = &est->cfg;
     const tfm_est_wheel_input_t *iw = &in->wheel[w];
-    uint32_t clamped = o->clamped_inputs;
     if (cfg->velocity_source == (uint32_t)TFM_EST_VEL_VEHICLE) {
         int32_t sn;
         int32_t cs;
         int32_t steer = clamp_in(iw->steer_q16, -TFM_EST_STEER_MAX_Q16, TFM_EST_STEER_MAX_Q16,
-                                 TFM_IN_STEER, &clamped);
+                                 TFM_IN_STEER, clamped);
         int32_t vvx = est_clamp(in->vehicle_vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16);
         int32_t vvy = est_clamp(in->vehicle_vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16);
         int32_t yaw = est_clamp(in->yaw_rate_q16, -TFM_EST_YAW_MAX_Q16, TFM_EST_YAW_MAX_Q16);
@@ -349,20 +355,20 @@ EST_PHASE static void est_wheel_velocity(const tfm_est_t *est, const tfm_est_inp
         /* rotate into the wheel frame (steer about +z) */
         int32_t vx = est_sat64(est_rsh64(((int64_t)vxv * cs) + ((int64_t)vyv * sn), 30u));
         int32_t vy = est_sat64(est_rsh64(((int64_t)vyv * cs) - ((int64_t)vxv * sn), 30u));
-        wk->vx = est_clamp(vx, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
-        wk->vy = est_clamp(vy, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
+        *vx_q16 = est_clamp(vx, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
+        *vy_q16 = est_clamp(vy, -2 * TFM_EST_SPEED_MAX_Q16, 2 * TFM_EST_SPEED_MAX_Q16);
     } else {
-        wk->vx = clamp_in(iw->vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VX,
-                          &clamped);
-        wk->vy = clamp_in(iw->vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VY,
-                          &clamped);
+        *vx_q16 = clamp_in(iw->vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VX,
+                           clamped);
+        *vy_q16 = clamp_in(iw->vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16, TFM_IN_VY,
+                           clamped);
     }
-    o->clamped_inputs = clamped;
 }
 
-/* Wheel speed and camber clamped and flagged, slip ratio and slip angle
- * (ISO 8855 / SAE J670) with the low-speed denominator (flagged
- * TFM_ST_LOW_SPEED), and the camber term of the lateral stiffness force. */
+/* The wheel-centre velocity (est_wheel_velocity), wheel speed and camber
+ * clamped and flagged, slip ratio and slip angle (ISO 8855 / SAE J670) with
+ * the low-speed denominator (flagged TFM_ST_LOW_SPEED), and the camber term
+ * of the lateral stiffness force. */
 EST_PHASE static void est_wheel_slip(const tfm_est_t *est, const tfm_est_input_t *in,
                                      uint32_t w, est_wheel_work_t *wk, est_slip_t *s,
                                      tfm_est_wheel_output_t *o)
@@ -372,13 +378,15 @@ EST_PHASE static void est_wheel_slip(const tfm_est_t *est, const tfm_est_input_t
     const tfm_est_wheel_input_t *iw = &in->wheel[w];
     const int32_t *raw = wk->raw;
     uint32_t clamped = o->clamped_inputs;
+    int32_t vx;
+    int32_t vy;
+    est_wheel_velocity(cfg, in, w, &vx, &vy, &clamped);
     int32_t omega = clamp_in(iw->omega_q16, -TFM_EST_OMEGA_MAX_Q16, TFM_EST_OMEGA_MAX_Q16,
                              TFM_IN_OMEGA, &clamped);
     int32_t camber = clamp_in(iw->camber_q16, -TFM_EST_CAMBER_MAX_Q16, TFM_EST_CAMBER_MAX_Q16,
                               TFM_IN_CAMBER, &clamped);
     o->clamped_inputs = clamped;
     int32_t re_q28 = wk->re_q28;
-    int32_t vx = wk->vx;
     int32_t ax = est_abs(vx);
     uint32_t low = (uint32_t)(ax < cfg->v_low_q16);
     /* d_low is selected only below v_low (<= 5 m/s): from ax clamped there
@@ -396,7 +404,7 @@ EST_PHASE static void est_wheel_slip(const tfm_est_t *est, const tfm_est_input_t
     int32_t inv_d = est_recip_d_q28(D);                        /* 1 / D, Q4.28 */
     /* slips in Q8.24 (the linear range at low friction is |kappa| < mu / cx) */
     s->kappa = est_clamp(est_mul(vsx, inv_d, 24u), -EST_ONE_Q24, TFM_EST_KAPPA_MAX_Q16 * 256);
-    s->tan_alpha = est_clamp(est_mul(wk->vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
+    s->tan_alpha = est_clamp(est_mul(vy, inv_d, 20u), -TFM_EST_TAN_ALPHA_MAX_Q16 * 256,
                              TFM_EST_TAN_ALPHA_MAX_Q16 * 256);
     s->camber_py = est_mul(scalar(set, TFM_TABLE_CGAMMA_NORM, raw), camber, 12u); /* Q12.20 */
     o->status |= (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
@@ -442,7 +450,7 @@ EST_PHASE static void est_wheel_outputs(const est_wheel_work_t *wk, const est_sl
     o->utilization_q16 = est_keep(util, keep);
     o->mu_q16 = est_keep(est_rsh32(s->mu, 8u), keep);
     o->slip_ratio_q16 = est_keep(est_rsh32(s->kappa, 8u), keep);
-    o->slip_angle_q16 = est_keep(tfm_est_atan_q16(est_rsh32(s->tan_alpha, 8u)), keep);
+    o->slip_angle_q16 = est_keep(s->alpha, keep);
     status |= (uint32_t)TFM_ST_INPUT_CLAMPED & (0u - (uint32_t)(o->clamped_inputs != 0u));
     status |= (uint32_t)TFM_ST_INPUT_INVALID & ~keep;
     o->status = status;
@@ -474,10 +482,9 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
             est_cells_t cells;
             int32_t press = est_wheel_inputs(est, in, w, &wk, o);
             o->status = est_wheel_cells(set, &wk, press, &cells);
-            tfm_est_scalars(set, &cells.load, &cells.mu, &cells.pressure, wk.raw);
+            tfm_est_scalars(set, &cells.pressure, &wk);
         }
         est_wheel_limits(est, w, &wk, o);
-        est_wheel_velocity(est, in, w, &wk, o);
         {
             est_slip_t s;
             est_force_t f;
@@ -486,10 +493,12 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                 tfm_est_relax(set, &est->cfg, &wk, est_valid_mask(o->invalid_inputs),
                               &est->state[w], &s);
             }
+            s.alpha = tfm_est_atan_q16(est_rsh32(s.tan_alpha, 8u));
             if (est->cfg.model == (uint32_t)TFM_EST_MODEL_TABLE) {
                 s.mu = 0;
                 s.inv3mu = 0;
-                tfm_est_curve(set, &wk, &s, &f, &o->status);
+                o->status |= tfm_est_curve_fx(set, &wk, &s, &f);
+                o->status |= tfm_est_curve_fy(set, &wk, &s, &f);
             } else {
                 est_wheel_brush(set, &wk, &s);
                 if (est->cfg.model == (uint32_t)TFM_EST_MODEL_GIM) {

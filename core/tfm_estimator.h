@@ -29,19 +29,20 @@
  * model against a double reference of the same forms with unquantized
  * tables, mu_road 0.01 .. 2): worst |dFx|, |dFy| 0.33 % of mu Fz (bound
  * 0.5 %), |dMz| <= 0.46 of its 1 % bound; table mode vs lut_gen's brush at
- * the grid points 0.13 % of mu Fz.
- * Cost (make bench-core, Cortex-M4 -O2, exact counts under qemu): 8,395
- * instructions per 4-wheel step in the default model (hard and soft float;
- * other models 8.6k..10.0k), identical for every input of the test vectors
+ * the grid points 0.12 % of mu Fz.
+ * Cost (make bench-core, Cortex-M4 -O2, exact counts under qemu): 8,411
+ * instructions per 4-wheel step in the default model (hard float; 8,395
+ * soft; other models 8.4k..8.7k), identical for every input of the test vectors
  * (min == max) and with no data-dependent branch in the step of the default
  * configuration (only configuration / calibration branches; the relaxation
  * option keeps one in a saturation), ~23x fewer than the double reference
  * on an FPU-less M4.  Stack: 248 B for the default model (measured and the
- * static bound agree), <= 256 B in every configuration of Dugoff and Gim,
- * 316 B for the table model (tfm_estimator.c: the wheel runs in phases);
- * state (tfm_est_t) 504 B on the M4.  Per wheel roughly: scalar tables ~277
- * (12 trilinear sums at one shared cell, two pressure neighbours per SMLAD
- * on the M4), 3 axis prelookups 210, friction ellipse ~212, Dugoff ~191,
+ * static bound agree), <= 256 B in every configuration (the table model
+ * 256 B; tfm_estimator.c: the wheel runs in phases);
+ * state (tfm_est_t) 504 B on the M4.  Per wheel roughly: scalar tables ~263
+ * (15 trilinear sums at one shared cell, two pressure neighbours per SMLAD
+ * on the M4), 3 axis prelookups and the cell weights 321, the friction
+ * limits and table-only outputs 275, friction ellipse ~212, Dugoff ~191,
  * the divisions 1 / D, 1 / (1 + kappa), 1 / (3 mu) and the atan specialized
  * to their operand ranges; the rest clamps, slips, outputs and the phase
  * calls (~75).

@@ -351,20 +351,49 @@ static inline uint32_t est_sqrt_u64(uint64_t x)
 /** Number of scalar table slots (ids 1..16). */
 #define EST_SCALAR_SLOTS 16u
 
+/**
+ * The (load, road friction) cell shared by every 3-D table of the set: the
+ * scalar tables (third axis: pressure) and the curve tables (third axis:
+ * |slip|) have the same load and road friction axes, so one cell and one set
+ * of weights serve all of them.  Weights of the four (load, mu) corners in
+ * UQ0.15, products of the two fractions rounded half up; the fourth,
+ * w00 = 2^15 - w01 - w10 - w11 (est_lm_w00), may be -1 after rounding, and
+ * the four sum to exactly 2^15 (a constant table interpolates exactly).
+ */
+typedef struct {
+    uint16_t w01; /**< corner (load i, mu j+1), UQ0.15, 0..32768 */
+    uint16_t w10; /**< corner (load i+1, mu j), UQ0.15, 0..32768 */
+    uint16_t w11; /**< corner (load i+1, mu j+1), UQ0.15, 0..32768 */
+    uint16_t row; /**< load index i * n_mu + mu index j, 0..4094: the row of
+                       corner (i, j) in every table (its third axis innermost) */
+} est_lm_cell_t;
+
+/** The cell of the load and road friction prelookups (n_mu: length of the
+ *  road friction axis, 2..64; the prelookups' index <= length - 2 and
+ *  fraction <= 65536, as tfm_prelookup gives them). */
+static inline void est_lm_cell(const tfm_prelookup_t *p_load, const tfm_prelookup_t *p_mu,
+                               uint32_t n_mu, est_lm_cell_t *lm)
+{
+    const uint32_t f0 = p_load->fraction; /* UQ0.16, 0..65536 */
+    const uint32_t g0 = 65536u - f0;
+    const uint32_t f1 = p_mu->fraction;
+    const uint32_t g1 = 65536u - f1;
+    /* each product <= 2^32: rounded to UQ0.15, <= 32768 */
+    lm->w11 = (uint16_t)((((uint64_t)f0 * f1) + 65536u) >> 17);
+    lm->w10 = (uint16_t)((((uint64_t)f0 * g1) + 65536u) >> 17);
+    lm->w01 = (uint16_t)((((uint64_t)g0 * f1) + 65536u) >> 17);
+    lm->row = (uint16_t)((p_load->index * n_mu) + p_mu->index);
+}
+
+/** Weight of corner (load i, mu j), Q0.15, -1..32768. */
+static inline int32_t est_lm_w00(const est_lm_cell_t *lm)
+{
+    return 32768 - (int32_t)lm->w11 - (int32_t)lm->w10 - (int32_t)lm->w01;
+}
+
 /** tfm_estimator_tables.c: parse and check a blob against a configuration. */
 tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *blob,
                                       const tfm_est_config_t *cfg, tfm_est_detail_t *detail);
-/**
- * Trilinear sums of every scalar table present in the set (data != NULL) at
- * the grid cell located by three prelookups: raw[slot] = sum over the 8
- * corners of value x weight, the weights in Q0.15 summing to exactly 2^15,
- * i.e. the value in Q(frac_bits + 15) (|raw| <= 2^30); 0 for an absent slot.
- * The corner offsets and weights are computed once and kept in registers
- * for all tables (the loop's branch depends on the configuration only).
- */
-void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
-                     const tfm_prelookup_t *p_mu, const tfm_prelookup_t *p_pressure,
-                     int32_t raw[EST_SCALAR_SLOTS]);
 /** Value of a scalar table from its trilinear sum in Q(32-out_frac).out_frac,
  *  out_frac in 16..28, saturated. */
 static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slot,
@@ -404,8 +433,23 @@ extern const int32_t tfm_est_cos_table[TFM_EST_TRIG_TABLE_SIZE];
 /** atan(t), t Q16.16 (|t| <= 8), rad Q16.16; table of atan on [0, 1] + linear
  *  interpolation, 1/|t| for |t| > 1: |err| <= 2.0e-5 rad (1.96e-5 measured over every input). */
 int32_t tfm_est_atan_q16(int32_t t_q16);
-/** sin and cos of x (rad Q16.16, clamped to |x| <= 1) in Q2.30: tables + linear interpolation (|err| <= 1.9e-6). */
-void tfm_est_sincos_q30(int32_t x_q16, int32_t *sin_q30, int32_t *cos_q30);
+/** sin and cos of x (rad Q16.16, clamped to |x| <= 1) in Q2.30: tables + linear interpolation (|err| <= 1.9e-6).
+ *  Inline: the slip phase's only call on the vehicle-velocity path (its frame). */
+static inline void tfm_est_sincos_q30(int32_t x_q16, int32_t *sin_q30, int32_t *cos_q30)
+{
+    int32_t x = est_clamp(x_q16, -65536, 65536);
+    uint32_t ax = est_uabs(x);                          /* 0..65536, Q16.16 */
+    uint32_t i = est_umin(ax >> 8, 255u);               /* table cell */
+    uint32_t f = ax - (i << 8);                         /* 0..256, Q0.8 */
+    /* on [0, 1] rad sin rises and cos falls: both steps are positive and
+     * below 2^22, so the products with f <= 256 fit 31 bits */
+    uint32_t ds = (uint32_t)tfm_est_sin_table[i + 1u] - (uint32_t)tfm_est_sin_table[i];
+    uint32_t dc = (uint32_t)tfm_est_cos_table[i] - (uint32_t)tfm_est_cos_table[i + 1u];
+    int32_t s = tfm_est_sin_table[i] + (int32_t)(((ds * f) + 128u) >> 8);
+    int32_t c = tfm_est_cos_table[i] - (int32_t)(((dc * f) + 128u) >> 8);
+    *sin_q30 = est_signed(s, (uint32_t)(x < 0));        /* sin is odd, cos even */
+    *cos_q30 = c;
+}
 /** sqrt(a^2 + b^2) in the Q format of a and b (saturated). */
 int32_t tfm_est_hypot_q16(int32_t a, int32_t b);
 
@@ -420,6 +464,7 @@ typedef struct {
     int32_t opk;       /**< 1 + kappa, Q16.16, >= 0 */
     int32_t inv3mu;    /**< 1 / (3 mu), Q16.16, saturated */
     int32_t camber_py; /**< cgamma gamma, Q12.20 (the camber part of py) */
+    int32_t alpha;     /**< slip angle atan(tan_alpha), rad, Q16.16, +-pi/2 (after relaxation) */
 } est_slip_t;
 
 /** Normalized forces (per unit Fz) on the internal axes: fx along +kappa,
@@ -439,11 +484,22 @@ typedef struct {
     int32_t lim_b;     /**< friction limit per unit Fz, braking, Q8.24, >= 0 */
     int32_t lim_d;     /**< driving, Q8.24, >= 0 */
     int32_t lim_l;     /**< lateral, Q8.24, >= 0 */
-    int32_t vx;        /**< wheel-centre velocity along the wheel heading, m/s, Q16.16 */
-    int32_t vy;        /**< across the wheel (+ left), m/s, Q16.16 */
     int32_t D;         /**< slip denominator, m/s, Q16.16, >= v_low / 2 */
     int32_t re_q28;    /**< rolling radius, m, Q4.28, 0.1..2 */
+    est_lm_cell_t lm;  /**< (load, road friction) cell of every table (est_wheel_cells) */
 } est_wheel_work_t;
+
+/**
+ * Trilinear sums of every scalar table present in the set (data != NULL) at
+ * the grid cell given by the wheel's (load, road friction) cell wk->lm
+ * (est_lm_cell) and the pressure prelookup, into wk->raw: raw[slot] = sum over the 8
+ * corners of value x weight, the weights in Q0.15 summing to exactly 2^15,
+ * i.e. the value in Q(frac_bits + 15) (|raw| <= 2^30); 0 for an absent slot.
+ * The corner offsets and weights are computed once and kept in registers
+ * for all tables (the loop's branch depends on the configuration only).
+ */
+void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_pressure,
+                     est_wheel_work_t *wk);
 
 /** All ones if no needed input is invalid (invalid = TFM_IN_* bits), else 0:
  *  the mask that keeps or zeroes the outputs (est_keep). */
@@ -482,10 +538,16 @@ int32_t tfm_est_brush_mz(const est_slip_t *s, int32_t trail0_q16, uint32_t combi
  *  limits in Q8.24); returns utilization Q16.16. */
 int32_t tfm_est_ellipse(est_force_t *f, int32_t fx_lim_brake, int32_t fx_lim_drive,
                         int32_t fy_lim);
-/** tfm_estimator_curve.c: table-curve model at the wheel's load and road
- *  friction (wk->fz, wk->mu_road), slip s (camber term s->camber_py); ORs
- *  TFM_ST_TABLE_EDGE into *status. */
-void tfm_est_curve(const tfm_est_tables_t *set, const est_wheel_work_t *wk, const est_slip_t *s,
-                   est_force_t *f, uint32_t *status);
+/** tfm_estimator_curve.c: table-curve model at the wheel's (load, road
+ *  friction) cell wk->lm and road friction wk->mu_road, slip s: fx from the
+ *  braking / driving curve at |kappa| (tfm_est_curve_fx), fy (with the
+ *  camber term s->camber_py) and mz from the lateral and trail curves at
+ *  |alpha| (tfm_est_curve_fy); each returns TFM_ST_TABLE_EDGE if its slip is
+ *  beyond the curve's axis, else 0.  Two functions: each one's frame on top
+ *  of the step's stays within the step's stack goal. */
+uint32_t tfm_est_curve_fx(const tfm_est_tables_t *set, const est_wheel_work_t *wk,
+                          const est_slip_t *s, est_force_t *f);
+uint32_t tfm_est_curve_fy(const tfm_est_tables_t *set, const est_wheel_work_t *wk,
+                          const est_slip_t *s, est_force_t *f);
 
 #endif /* TFM_ESTIMATOR_PRIV_H */

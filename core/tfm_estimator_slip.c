@@ -11,7 +11,8 @@
  * (tests/core/test_tfm_estimator_trig.c, every input).  It replaced the
  * degree-9 polynomial of Abramowitz & Stegun (1964) 4.4.49 (3.08e-5 rad
  * measured the same way) at about half the instructions.
- * sin / cos: 257-entry tables on [0, 1] rad (step 1/256, Q2.30) with linear
+ * sin / cos (tfm_est_sincos_q30, inline in tfm_estimator_priv.h; its
+ * tables here): 257-entry tables on [0, 1] rad (step 1/256, Q2.30) with linear
  * interpolation (|error| <= h^2/8 = 1.9e-6; measured sin 1.6e-6, cos 1.91e-6 by
  * tests/core/test_tfm_estimator_trig.c over every input); they replaced
  * Taylor series to x^9 / x^10 (3e-9) at a third of the instructions: the
@@ -195,22 +196,6 @@ int32_t tfm_est_atan_q16(int32_t t_q16)
     y = est_sel(big, HALF_PI_Q30 - y, y);
     int32_t r = est_rsh32(y, 14u);    /* Q16.16 (0 <= y <= pi/2 2^30 < 2^31 - 2^13: exact) */
     return est_signed(r, (uint32_t)(t_q16 < 0));
-}
-
-void tfm_est_sincos_q30(int32_t x_q16, int32_t *sin_q30, int32_t *cos_q30)
-{
-    int32_t x = est_clamp(x_q16, -65536, 65536);
-    uint32_t ax = est_uabs(x);                          /* 0..65536, Q16.16 */
-    uint32_t i = est_umin(ax >> 8, 255u);               /* table cell */
-    uint32_t f = ax - (i << 8);                         /* 0..256, Q0.8 */
-    /* on [0, 1] rad sin rises and cos falls: both steps are positive and
-     * below 2^22, so the products with f <= 256 fit 31 bits */
-    uint32_t ds = (uint32_t)tfm_est_sin_table[i + 1u] - (uint32_t)tfm_est_sin_table[i];
-    uint32_t dc = (uint32_t)tfm_est_cos_table[i] - (uint32_t)tfm_est_cos_table[i + 1u];
-    int32_t s = tfm_est_sin_table[i] + (int32_t)(((ds * f) + 128u) >> 8);
-    int32_t c = tfm_est_cos_table[i] - (int32_t)(((dc * f) + 128u) >> 8);
-    *sin_q30 = est_signed(s, (uint32_t)(x < 0));        /* sin is odd, cos even */
-    *cos_q30 = c;
 }
 
 int32_t tfm_est_hypot_q16(int32_t a, int32_t b)

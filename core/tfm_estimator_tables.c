@@ -22,6 +22,7 @@
 #include <string.h>
 
 #include "tfm_estimator_priv.h"
+#include "tfm_estimator_sums.h"
 
 #if defined(__SSE2__) && defined(__GNUC__)
 /* slot of each lane of the x86-64 sums' four groups (tfm_est_tables_t.sum_data) */
@@ -238,7 +239,7 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
  * and builtins (no intrinsics header: the core includes only stdint / stddef
  * / string); never on the Cortex-M4 */
 #if defined(__SSE2__) && defined(__GNUC__) && !defined(TFM_EST_PORTABLE_SUMS) && \
-    !(defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1))
+    !defined(EST_SUMS_DSP)
 #define EST_SUMS_SSE2 1
 typedef int32_t est_v4si __attribute__((vector_size(16)));
 typedef int16_t est_v8hi __attribute__((vector_size(16)));
@@ -274,126 +275,48 @@ static inline est_v4si est_sums4_sse2(const int16_t *const d[4], uint32_t b0, ui
 }
 #endif
 
-#if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
-/* Trilinear sum of one table at the cell (see tfm_est_scalars): four
- * unaligned 32-bit reads of the pressure pairs and four dual MACs with the
- * negated packed weights; returns the sum (the negation undone). */
-static inline int32_t cell_sum_dsp(const int16_t *d, uint32_t base, uint32_t oq, uint32_t ot,
-                                   uint32_t ou, uint32_t wp, uint32_t wq, uint32_t wt,
-                                   uint32_t wu)
+void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_pressure,
+                     est_wheel_work_t *wk)
 {
-    const uint8_t *b = (const uint8_t *)&d[base];
-    uint32_t vp;
-    uint32_t vq;
-    uint32_t vt;
-    uint32_t vu;
-    (void)memcpy(&vp, b, 4u);
-    (void)memcpy(&vq, &b[oq], 4u);
-    (void)memcpy(&vt, &b[ot], 4u);
-    (void)memcpy(&vu, &b[ou], 4u);
-    int32_t acc = __builtin_arm_smuad((int)vp, (int)wp);
-    acc = __builtin_arm_smlad((int)vq, (int)wq, acc);
-    acc = __builtin_arm_smlad((int)vt, (int)wt, acc);
-    acc = __builtin_arm_smlad((int)vu, (int)wu, acc);
-    return -acc;
-}
-#elif !defined(EST_SUMS_SSE2)
-/* Trilinear sum of one table at the cell p (see tfm_est_scalars). */
-static inline int32_t cell_sum(const int16_t *p, uint32_t n2, uint32_t s0, int32_t c0,
-                               int32_t h00, int32_t c2, int32_t h01, int32_t c4, int32_t h10,
-                               int32_t c6, int32_t h11)
-{
-    const int16_t *q = &p[n2];
-    const int16_t *t = &p[s0];
-    const int16_t *u = &t[n2];
-    int32_t s = (int32_t)p[0] * c0;
-    s += (int32_t)p[1] * h00;
-    s += (int32_t)q[0] * c2;
-    s += (int32_t)q[1] * h01;
-    s += (int32_t)t[0] * c4;
-    s += (int32_t)t[1] * h10;
-    s += (int32_t)u[0] * c6;
-    s += (int32_t)u[1] * h11;
-    return s;
-}
-#endif
-
-#if (defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)) || defined(EST_SUMS_SSE2)
-/* Two int16 weights (-32768 .. 32767) in one word: lo in bits 0..15, hi in 16..31. */
-static inline uint32_t est_pack16(int32_t lo, int32_t hi)
-{
-    return ((uint32_t)lo & 0xFFFFu) | ((uint32_t)hi << 16);
-}
-#endif
-
-void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
-                     const tfm_prelookup_t *p_mu, const tfm_prelookup_t *p_pressure,
-                     int32_t raw[EST_SCALAR_SLOTS])
-{
+    const est_lm_cell_t *lm = &wk->lm;
+    int32_t *raw = wk->raw;
     const uint32_t n2 = set->n_pressure;
     const uint32_t s0 = set->n_mu * n2;
-    const uint32_t base = (((p_load->index * set->n_mu) + p_mu->index) * n2) + p_pressure->index;
-    /* load x mu weights in Q0.15 summing to exactly 32768, then split by the
-     * pressure fraction so every pair sums to its 2-D weight (exact total) */
-    const uint32_t f0 = p_load->fraction;
-    const uint32_t g0 = 65536u - f0;
-    const uint32_t f1 = p_mu->fraction;
-    const uint32_t g1 = 65536u - f1;
-    const uint32_t f2 = p_pressure->fraction;               /* UQ0.16 */
-    int32_t w11 = (int32_t)((((uint64_t)f0 * f1) + 65536u) >> 17);
-    int32_t w10 = (int32_t)((((uint64_t)f0 * g1) + 65536u) >> 17);
-    int32_t w01 = (int32_t)((((uint64_t)g0 * f1) + 65536u) >> 17);
-    int32_t w00 = 32768 - w11 - w10 - w01; /* may be -1 after rounding */
-    /* h = round(w f2 / 2^16), ties up, in 32 bits: w in -1..32768 and f2 in
-     * 0..65536, so w f2 + 2^16 + 2^15 lies in [2^15, 2^31 + 3 2^15] and the
-     * unsigned (modular) sum is exact (checked over every (w, f2)) */
-    int32_t h00 = (int32_t)((((uint32_t)w00 * f2) + 98304u) >> 16) - 1;
-    int32_t h01 = (int32_t)((((uint32_t)w01 * f2) + 98304u) >> 16) - 1;
-    int32_t h10 = (int32_t)((((uint32_t)w10 * f2) + 98304u) >> 16) - 1;
-    int32_t h11 = (int32_t)((((uint32_t)w11 * f2) + 98304u) >> 16) - 1;
-    const int32_t c0 = w00 - h00;
-    const int32_t c2 = w01 - h01;
-    const int32_t c4 = w10 - h10;
-    const int32_t c6 = w11 - h11;
+    const uint32_t base = ((uint32_t)lm->row * n2) + p_pressure->index;
+    /* the load x mu weights split by the pressure fraction (every pair sums
+     * to its 2-D weight: exact total) */
+    est_cell_weights_t cw;
+    est_cell_weights(lm, p_pressure->fraction, &cw);
 
     /* exact int32 sums (|value x weight| <= 2^15 x 2^15, weights sum to
      * 2^15): any order of the terms gives the same bits */
-#if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
-    /* Cortex-M4 DSP: the two pressure neighbours p[0], p[1] are adjacent
-     * int16 values, read as one (unaligned) 32-bit word and multiplied by a
-     * packed weight pair with SMLAD (two signed 16 x 16 products added to
-     * the accumulator).  A weight can be 32768 (on a grid point), which does
-     * not fit int16, so the negated weights (-32768 .. 1) are packed and the
-     * sum is negated at the end: the same exact integer as the plain sum of
-     * the host path below (no partial sum leaves int32), so host and M4 give
-     * the same bits. */
-    const uint32_t wp = est_pack16(-c0, -h00);
-    const uint32_t wq = est_pack16(-c2, -h01);
-    const uint32_t wt = est_pack16(-c4, -h10);
-    const uint32_t wu = est_pack16(-c6, -h11);
+#if defined(EST_SUMS_DSP)
+    /* Cortex-M4 DSP: SMLAD on the pressure pairs (tfm_estimator_sums.h) */
+    est_cell_pairs_t pw;
+    est_cell_pairs(&cw, &pw);
     const uint32_t oq = n2 * 2u;          /* byte offsets of the other rows */
     const uint32_t ot = s0 * 2u;
     const uint32_t ou = ot + oq;
     /* slots 0..9 (ids 1..10) are required by every configuration
      * (required_slots), so present in any initialized set: no test */
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
-        raw[slot] = cell_sum_dsp(set->data[slot], base, oq, ot, ou, wp, wq, wt, wu);
+        raw[slot] = est_cell_sum_dsp(set->data[slot], base, oq, ot, ou, &pw);
     }
     raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
     for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            s = cell_sum_dsp(d, base, oq, ot, ou, wp, wq, wt, wu);
+            s = est_cell_sum_dsp(d, base, oq, ot, ou, &pw);
         }
         raw[slot] = s;
     }
 #elif defined(EST_SUMS_SSE2)
     {
-        const int32_t wp1 = (int32_t)est_pack16(-c0, -h00);
-        const int32_t wq1 = (int32_t)est_pack16(-c2, -h01);
-        const int32_t wt1 = (int32_t)est_pack16(-c4, -h10);
-        const int32_t wu1 = (int32_t)est_pack16(-c6, -h11);
+        const int32_t wp1 = (int32_t)est_pack16(-cw.c00, -cw.h00);
+        const int32_t wq1 = (int32_t)est_pack16(-cw.c01, -cw.h01);
+        const int32_t wt1 = (int32_t)est_pack16(-cw.c10, -cw.h10);
+        const int32_t wu1 = (int32_t)est_pack16(-cw.c11, -cw.h11);
         const est_v4si wp = {wp1, wp1, wp1, wp1};
         const est_v4si wq = {wq1, wq1, wq1, wq1};
         const est_v4si wt = {wt1, wt1, wt1, wt1};
@@ -428,14 +351,14 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
     /* slots 0..9 (ids 1..10) are required by every configuration
      * (required_slots), so present in any initialized set: no test */
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
-        raw[slot] = cell_sum(&set->data[slot][base], n2, s0, c0, h00, c2, h01, c4, h10, c6, h11);
+        raw[slot] = est_cell_sum_c(&set->data[slot][base], n2, s0, &cw);
     }
     raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
     for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            s = cell_sum(&d[base], n2, s0, c0, h00, c2, h01, c4, h10, c6, h11);
+            s = est_cell_sum_c(&d[base], n2, s0, &cw);
         }
         raw[slot] = s;
     }

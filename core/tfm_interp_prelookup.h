@@ -59,7 +59,17 @@ static inline uint32_t tfm_ip_cell_fraction(uint32_t rem, uint32_t d)
  * by gcc on x86-64 and read back in one 8-byte load, a store-forwarding
  * stall on every call.
  */
-static inline void tfm_prelookup_into(const tfm_axis_t *axis, int32_t x, tfm_prelookup_t *out)
+/* Always inlined when optimizing (gcc, clang): a call would hold the result
+ * in the caller's frame, and the estimator's curve phases have 64 bytes of
+ * stack in all (tfm_estimator_curve.c).  -O0 builds (coverage) keep the
+ * compiler's choice. */
+#if defined(__GNUC__) && defined(__OPTIMIZE__)
+#define TFM_IP_INLINE __attribute__((always_inline))
+#else
+#define TFM_IP_INLINE
+#endif
+static inline TFM_IP_INLINE void tfm_prelookup_into(const tfm_axis_t *axis, int32_t x,
+                                                    tfm_prelookup_t *out)
 {
     const int32_t *bp = axis->breakpoints;
     /* length < 2 is treated as 2 so that n - 2 cannot wrap; every read below

@@ -20,7 +20,7 @@ Fails (exit 1) when, reachable from a root:
 
 --not-called FUNC (repeatable) drops FUNC from the call graph: the figure of
 one configuration of code whose calls the configuration selects (e.g. the
-estimator's default model never calls tfm_est_curve); an upper bound for that
+estimator's default model never calls tfm_est_curve_fx); an upper bound for that
 configuration only, reported as such.
 
 Self-test: scripts/stack_bound.py --self-test (tests/stack/stack_selftest.c:

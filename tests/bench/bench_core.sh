@@ -68,10 +68,11 @@ declare -A s_model
 sb() { scripts/stack_bound.py --elf "$build/m4-hard/$prog.elf" --su-dir "$build/m4-hard/core" \
            --root tfm_est_step --bound 100000 "$@" | awk '/worst case/ { print $5; exit }'; }
 s_static=$(sb)
-cfg_skip="--not-called tfm_est_relax --not-called tfm_est_sincos_q30"
-s_model[dugoff]=$(sb $cfg_skip --not-called tfm_est_curve --not-called tfm_est_gim)
+cfg_skip="--not-called tfm_est_relax"
+curve="--not-called tfm_est_curve_fx --not-called tfm_est_curve_fy"
+s_model[dugoff]=$(sb $cfg_skip $curve --not-called tfm_est_gim)
 s_model[dugoff_native]=${s_model[dugoff]}
-s_model[gim]=$(sb $cfg_skip --not-called tfm_est_curve --not-called tfm_est_dugoff)
+s_model[gim]=$(sb $cfg_skip $curve --not-called tfm_est_dugoff)
 s_model[gim_native]=${s_model[gim]}
 s_model[table]=$(sb $cfg_skip --not-called tfm_est_gim --not-called tfm_est_dugoff \
                  --not-called tfm_est_brush_mz)

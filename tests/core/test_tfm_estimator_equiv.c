@@ -4,7 +4,7 @@
  * requires bit-identical results on exhaustive ranges and on deterministic
  * pseudo-random operands (edge values included): est_div_u, est_sqrt_u64,
  * est_mul, est_mul_b, est_mulu, est_mul_frac16, est_shift_cal, the unsaturated
- * est_mulu_b / est_mul_sb (within their bounds) and the 32-bit pressure split of the cell
+ * est_mulu_b / est_mul_sb (within their bounds) and the 32-bit third-axis split of the cell
  * weights (tfm_est_scalars); tfm_est_atan_q16 and tfm_est_ellipse against
  * their forms with the general est_div_u (before their reciprocals were
  * specialized to their operand ranges), est_recip_d_q28 / est_recip_opk_q24
@@ -16,6 +16,7 @@
 #include <cmocka.h>
 
 #include "tfm_estimator_priv.h"
+#include "tfm_estimator_sums.h"
 
 #if defined(TFM_TEST_SANITIZED)
 #define N_RANDOM 200000L
@@ -440,7 +441,7 @@ static void weight_split_matches_rsh64(void **st)
 #endif
     for (int32_t w = -1; w <= 32768; w++) {
         for (uint32_t f = 0u; f <= 65536u; f += step) {
-            int32_t h = (int32_t)((((uint32_t)w * f) + 98304u) >> 16) - 1;
+            int32_t h = est_split_hi(w, f);
             if (h != (int32_t)est_rsh64((int64_t)w * (int64_t)f, 16u)) {
                 fail_msg("w %d f %u: %d", (int)w, (unsigned)f, (int)h);
             }

@@ -22,9 +22,8 @@
 #undef tfm_est_scalars
 #undef tfm_est_parse_tables
 #undef tfm_est_table_name
-void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_load,
-                     const tfm_prelookup_t *p_mu, const tfm_prelookup_t *p_pressure,
-                     int32_t raw[EST_SCALAR_SLOTS]);
+void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_pressure,
+                     est_wheel_work_t *wk);
 
 #include <stdarg.h>
 #include <stddef.h>
@@ -57,14 +56,18 @@ static void check_cell(const tfm_est_tables_t *set, uint32_t il, uint32_t fl, ui
     const tfm_prelookup_t pl = {il, fl, 0u};
     const tfm_prelookup_t pm = {im, fm, 0u};
     const tfm_prelookup_t pp = {ip, fp, 0u};
-    int32_t lib[EST_SCALAR_SLOTS];
-    int32_t ref[EST_SCALAR_SLOTS];
+    est_wheel_work_t lib_wk;
+    est_wheel_work_t ref_wk;
+    int32_t *lib = lib_wk.raw;
+    int32_t *ref = ref_wk.raw;
     for (uint32_t s = 0; s < EST_SCALAR_SLOTS; s++) {
         lib[s] = (int32_t)0x5A5A5A5A;
         ref[s] = (int32_t)0x3C3C3C3C;
     }
-    tfm_est_scalars(set, &pl, &pm, &pp, lib);
-    portable_est_scalars(set, &pl, &pm, &pp, ref);
+    est_lm_cell(&pl, &pm, set->n_mu, &lib_wk.lm);
+    ref_wk.lm = lib_wk.lm;
+    tfm_est_scalars(set, &pp, &lib_wk);
+    portable_est_scalars(set, &pp, &ref_wk);
     for (uint32_t s = 0; s < EST_SCALAR_SLOTS; s++) {
         if (lib[s] != ref[s]) {
             fail_msg("slot %u at cell (%u %u, %u %u, %u %u): %d, portable %d", s, il, fl, im, fm, ip, fp,
