@@ -78,9 +78,10 @@ uint32_t tfm_est_curve_fx(const tfm_est_tables_t *set, const est_wheel_work_t *w
     tfm_prelookup_into(&set->axis[TFM_EST_AXIS_SLIP_RATIO],
                        est_shift_cal(ak, set->axis_shift[TFM_EST_AXIS_SLIP_RATIO]), &pk);
     curve_cell(&wk->lm, set->n_mu, set->n_sr, &pk, &ck);
+    int32_t mxb = curve_value(set, EST_SLOT(TFM_TABLE_MUX_BRAKE_CURVE), &ck);
+    int32_t mxd = curve_value(set, EST_SLOT(TFM_TABLE_MUX_DRIVE_CURVE), &ck);
     uint32_t neg_k = (uint32_t)(s->kappa < 0);
-    uint32_t slot = (neg_k != 0u) ? EST_SLOT(TFM_TABLE_MUX_BRAKE_CURVE) : EST_SLOT(TFM_TABLE_MUX_DRIVE_CURVE);
-    int32_t mux = curve_value(set, slot, &ck);
+    int32_t mux = est_sel(neg_k, mxb, mxd);
     f->fx = est_signed(est_mulu_q16(est_max(mux, 0), est_mu_scale(set, wk->mu_road)), neg_k); /* Q8.24 */
     return (uint32_t)TFM_ST_TABLE_EDGE & (0u - (uint32_t)(pk.clamped != 0u));
 }
