@@ -17,7 +17,9 @@
  * summed like the scalar tables (tfm_estimator_sums.h: exact, SMLAD on the
  * M4), the value rounded once to Q16.16.  fx and fy are two functions so
  * each one's frame on top of the step's stays within the 256-byte stack
- * goal (tfm_est_step: 192 + 64).
+ * goal (tfm_est_step: 192 + 64).  Each recomputes the road scale
+ * est_mu_scale (one multiply and a clamp; est_wheel_limits has it too):
+ * carrying it in est_wheel_work_t would grow the step's 192-byte frame.
  */
 #include "tfm_estimator_priv.h"
 #include "tfm_estimator_sums.h"
