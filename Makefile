@@ -465,6 +465,17 @@ bench-secoc: deps-target $(ICOUNT_PLUGIN) $(BENCH_SECOC)
 	@tests/bench/bench_secoc.sh $(BUILD)
 bench: bench-secoc
 
+# ---- benchmarks: the signature check's peer (tests/bench/bench_sig_peer.sh) ----
+# make bench-sig-peer: a well-kept portable verifier on the Cortex-M4 beside the
+# ECU's own stepped Ed25519 (bench-secoc in the same run): Mbed TLS 2.28.3 from
+# Debian's source archive (orig tarball, SHA-256 pinned), ECDSA P-256 with
+# restartable ECC -> build/bench/sig_peer.json (its largest uninterruptible step
+# against the 1 ms budget: why the ECU keeps its own verifier, docs/SECURITY.md).
+.PHONY: bench-sig-peer
+bench-sig-peer: deps-target deps-build $(ICOUNT_PLUGIN) bench-secoc
+	@tests/bench/bench_sig_peer.sh $(BUILD)
+bench: bench-sig-peer
+
 # ---- benchmarks: closed loop (host_sim/tirefm_sim on every scenario) ----
 # make bench-sim: tirefm_sim on host_sim/scenarios/*.scn with the default
 # estimator (dugoff + ellipse) and with --combine native, --model gim, --model

@@ -7,7 +7,7 @@
 
 JSON_DIR holds what the benchmarks write (build/bench/ after `make bench`;
 docs/bench/ is the committed copy the committed document was made from):
-foundation.json, core.json, app.json, can.json, xcp.json, secoc.json (tests/bench/*.sh),
+foundation.json, core.json, app.json, can.json, xcp.json, secoc.json, sig_peer.json (tests/bench/*.sh),
 lut_gen.json (lut_gen bench), bench.json (tirefm_bench), sim_*.json
 (tirefm_sim summaries, make bench-sim) and mfsim_tir.json / mfsim_physical.json
 (the same against the Magic Formula truth, make bench-sim-mf).  A missing file gives a section that
@@ -230,6 +230,28 @@ def section_secoc(x):
     return "\n".join(out) + "\n"
 
 
+def section_sig_peer(x):
+    if x is None:
+        return missing("sig_peer.json", "make bench-sig-peer (tests/bench/bench_sig_peer.sh)")
+    own = x["own_ed25519_m4_hard"] or {}
+    rows = [["SHA-256 of the %s-byte built-in calibration" % num(x["blob_bytes"]), num(x["m4_insns_sha256_blob"]), "1"],
+            ["ECDSA P-256 verification, one call", num(x["m4_insns_verify_whole"]), "1"],
+            ["the same, restartable at the smallest budget (max_ops 1)",
+             num(x["m4_insns_verify_restartable_total"]), num(x["m4_insns_verify_restartable_steps"])],
+            ["own Ed25519 verification (bench-secoc, same run)", num(own.get("ed25519_total")),
+             num(own.get("ed25519_steps"))]]
+    out = ["Peer: %s, on %s. Instructions per signature check of the built-in calibration "
+           "(qemu, exact)." % (x["peer"], x["target"]), "",
+           table(["work", "instructions", "calls"], rows), "",
+           "The largest step Mbed TLS cannot interrupt is %s instructions, %s %% of the 1 ms period at 168 MHz "
+           "(the ECU's own verifier: at most %s per step); it needs a %s-byte arena for its bignums and %s bytes "
+           "of code. A cooperative 1 ms task cannot run it beside the cycle, hence the ECU's own stepped "
+           "verifier (docs/SECURITY.md)."
+           % (num(x["m4_insns_largest_uninterruptible_step"]), num(x["largest_step_percent_of_budget"], 1),
+              num(own.get("ed25519_step_max")), num(x["arena_peak_bytes"]), num(x["code_bytes"]))]
+    return "\n".join(out) + "\n"
+
+
 def section_foundation(f):
     if f is None:
         return missing("foundation.json", "make bench-foundation")
@@ -440,7 +462,8 @@ SIM_ORDER = ["sim_dugoff.json", "sim_dugoff_native.json", "sim_gim.json", "sim_t
 
 def render(json_dir):
     names = ["foundation.json", "core.json", "app.json", "can.json", "lut_gen.json", "bench.json",
-             "mfsim_tir.json", "mfsim_physical.json", "mfsim_tir_truth_fed.json", "xcp.json", "secoc.json"]
+             "mfsim_tir.json", "mfsim_physical.json", "mfsim_tir_truth_fed.json", "xcp.json", "secoc.json",
+             "sig_peer.json"]
     d = {n: load(json_dir, n) for n in names}
     sim_files = sorted(n for n in os.listdir(json_dir) if n.startswith("sim_") and n.endswith(".json"))
     sim_files.sort(key=lambda n: (SIM_ORDER.index(n) if n in SIM_ORDER else len(SIM_ORDER), n))
@@ -464,6 +487,8 @@ def render(json_dir):
         ("ECU cycle (`app.json`, make bench-host)", lambda: section_app(d["app.json"])),
         ("XCP slave (`xcp.json`, make bench-xcp)", lambda: section_xcp(d["xcp.json"])),
         ("Security (`secoc.json`, make bench-secoc)", lambda: section_secoc(d["secoc.json"])),
+        ("Signature check against a well-kept verifier (`sig_peer.json`, make bench-sig-peer)",
+         lambda: section_sig_peer(d["sig_peer.json"])),
         ("Table lookup (`foundation.json`, make bench-foundation)",
          lambda: section_foundation(d["foundation.json"])),
         ("CAN codec (`can.json`, make bench-can)", lambda: section_can(d["can.json"])),
