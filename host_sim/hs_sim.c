@@ -469,6 +469,13 @@ int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
     res->final_speed_mps = st.vx_mps;
     for (int w = 0; w < HS_WHEELS; w++) {
         res->mu_hat_rms_error[w] = mu_n[w] > 0 ? sqrt(mu_sq[w] / (double)mu_n[w]) : -1.0;
+        if (!braking_run || last_sample[w] < sc->brake_start_s) {
+            res->mu_brake_detect_ms[w] = -1.0;
+        } else if (last_bad[w] >= last_sample[w]) {
+            res->mu_brake_detect_ms[w] = -2.0; /* not settled by the end */
+        } else {
+            res->mu_brake_detect_ms[w] = last_bad[w] < sc->brake_start_s ? 0.0 : 1000.0 * (last_bad[w] - sc->brake_start_s) + 1.0;
+        }
         if (t_surface[w] < 0.0) {
             res->mu_step_detect_ms[w] = -1.0;
         } else if (last_bad[w] >= last_sample[w] && last_bad[w] >= t_surface[w]) {

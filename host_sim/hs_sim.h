@@ -164,6 +164,9 @@ typedef struct {
     double mu_step_detect_ms[HS_WHEELS];  /**< from the wheel reaching a new surface until |mu_hat - mu| <= 0.1
                                                for good (while |vx| > 2 m/s); -1 no step under that wheel,
                                                -2 not settled by the end */
+    double mu_brake_detect_ms[HS_WHEELS]; /**< braking runs: from the brake onset until |mu_hat - mu| <= 0.1 for
+                                               good (the split-mu goal: within 300 ms); 0 right from the onset,
+                                               -1 no braking run, -2 not settled by the end */
     double mu_min_ratio_confident;        /**< min mu_hat / mu while the confidence >= 0.5 (-1 none) */
     double mu_class_error;                /**< share of braking samples whose mu_hat >= 0.8 differs from mu >= 0.8
                                                (the high / low classification; -1 none) */

@@ -255,6 +255,8 @@ static void json_vse_figures(FILE *f, const hs_sim_result_t *r, double eps, cons
     json_wheels3(f, key, r->mu_hat_rms_error);
     snprintf(key, sizeof key, "mu_step_detect_ms%s", sfx);
     json_wheels(f, key, r->mu_step_detect_ms);
+    snprintf(key, sizeof key, "mu_brake_detect_ms%s", sfx);
+    json_wheels(f, key, r->mu_brake_detect_ms);
     fprintf(f, ", \"v_ref_max_error_mps%s\": %.3f, \"v_ref_goal_ratio%s\": %.3f, \"fz_max_error_pct%s\": %.2f, "
                "\"mu_min_ratio_confident%s\": %.3f, \"mu_class_error%s\": %.4f, \"max_lock_time_s%s\": %.3f, "
                "\"yaw_rate_dev_max_rps%s\": %.4f, \"t_45_15_s%s\": %.3f",

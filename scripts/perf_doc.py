@@ -392,6 +392,42 @@ def section_sim(sims):
     return "\n".join(out) + "\n"
 
 
+def section_vse(tir):
+    """The vehicle-state estimators against the issue's goals (make bench-sim-mf, tables from the .tir,
+    mode estimated; the truth-fed run of the same scenario beside it)."""
+    if tir is None:
+        return missing("mfsim_tir.json", "make bench-sim-mf")
+
+    def wheels(v, digits=0):
+        if v is None:
+            return "-"
+        if all(x == -1.0 for x in v):
+            return "-"
+        return " / ".join("never" if x == -2.0 else ("-" if x == -1.0 else num(x, digits)) for x in v)
+
+    def opt(x, digits):
+        return "-" if x is None or x < 0 else num(x, digits)
+
+    rows = []
+    for s in tir["scenarios"]:
+        rows.append([s["name"], opt(s.get("adhesion_utilisation"), 3), opt(s.get("adhesion_utilisation_truth_fed"), 3),
+                     wheels(s.get("mu_step_detect_ms")), wheels(s.get("mu_brake_detect_ms")),
+                     opt(s.get("mu_min_ratio_confident"), 3), opt(s.get("mu_class_error"), 3),
+                     opt(s.get("v_ref_goal_ratio"), 3), opt(s.get("fz_max_error_pct"), 1),
+                     num(1000.0 * s["max_lock_time_s"], 0), num(s["yaw_rate_dev_max_rps"], 3)])
+    out = ["What the ECU estimates without the truth on the bus (mode estimated, the same runs as above, tables (a)). "
+           "eps: adhesion utilisation z_AL / k_M (UN R13-H Annex 6; goal >= 0.90 dry and wet, >= 0.85 ice, within "
+           "0.02 of the truth-fed run, tf); step ms: from a wheel reaching a new surface until |mu_hat - mu| <= 0.1 "
+           "for good (goal 150 ms dry -> ice, 400 ms ice -> dry), brake ms: the same from the brake onset (split-mu "
+           "goal 300 ms), FL / FR / RL / RR, never = not settled by the end; low: min mu_hat / mu while the "
+           "confidence >= 0.5 (goal >= 0.8); class: share of braking samples misclassified above / below mu 0.8 "
+           "(gentle braking goal < 0.2); v_ref: max error / its goal (<= 1); Fz: max load error, % of static "
+           "(goal 5); lock: longest wheel lock (goal 150 ms); yaw: max yaw-rate deviation (split-mu goal 0.22).", "",
+           table(["scenario", "eps", "eps tf", "step ms", "brake ms", "low", "class", "v_ref", "Fz %", "lock ms",
+                  "yaw rad/s"], rows, "l" + "r" * 10)]
+    return "\n".join(out) + "\n"
+
+
 def section_mf_sim(tir, phys, tir_tf=None):
     """Closed loop against the Magic Formula truth (make bench-sim-mf): tables from the .tir, and the built-in;
     tir_tf: the same as tir with the truth on the bus (--mode truth-fed), when present."""
@@ -472,6 +508,8 @@ def render(json_dir):
         ("Closed loop and estimator accuracy (`sim_*.json`, make bench-sim)", lambda: section_sim(sims)),
         ("Against a Magic Formula truth (`mfsim_*.json`, make bench-sim-mf)",
          lambda: section_mf_sim(d["mfsim_tir.json"], d["mfsim_physical.json"], d["mfsim_tir_truth_fed.json"])),
+        ("Estimation of speed, loads and friction (`mfsim_tir.json`, make bench-sim-mf)",
+         lambda: section_vse(d["mfsim_tir.json"])),
     ]
     for title, body in sections:
         parts += ["## " + title, "", body()]
