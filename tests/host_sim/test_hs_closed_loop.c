@@ -225,6 +225,8 @@ static void estimated_mode_stops_on_what_the_bus_carries(void **state)
     for (int w = 0; w < HS_WHEELS; w++) {
         assert_true(est.mu_hat_rms_error[w] >= 0.0 && est.mu_hat_rms_error[w] < 1.0);
         assert_true(est.mu_step_detect_ms[w] == -1.0); /* no step on this road */
+        /* a braking run: the time from the onset is measured (>= 0) or "never" (-2), never "none" (-1) */
+        assert_true(est.mu_brake_detect_ms[w] >= 0.0 || est.mu_brake_detect_ms[w] == -2.0);
     }
     assert_true(est.t_45_15_s > 0.0 && tf.t_45_15_s > 0.0);
     assert_true(est.mu_class_error >= 0.0 && est.mu_class_error <= 1.0);
