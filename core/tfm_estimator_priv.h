@@ -118,14 +118,16 @@ static inline int32_t est_mul_b(int32_t a, int32_t b, uint32_t k)
 }
 /** est_mul without the saturation (same rounding, half away from zero):
  *  the same value as est_mul when |a b| < 2^(31 + k) - 2^(k - 1), which the
- *  caller proves; k in 1..32. */
+ *  caller proves; k in 1..32.  floor((p + 2^(k-1) - [p < 0]) / 2^k) (est_mul)
+ *  in a logical shift of the two's-complement word: for k <= 32 the low 32
+ *  bits of the logical and the arithmetic shift are the same (they differ in
+ *  the top k bits only), and the result fits them by the caller's bound. */
 static inline int32_t est_mul_sb(int32_t a, int32_t b, uint32_t k)
 {
     int64_t p = (int64_t)a * (int64_t)b;
-    uint64_t m = 0u - (uint64_t)(p < 0);
-    uint64_t u = ((uint64_t)p ^ m) - m;
-    uint32_t r = (uint32_t)((u + (((uint64_t)1 << k) >> 1)) >> k);
-    return est_signed((int32_t)r, (uint32_t)(p < 0));
+    uint64_t u = ((uint64_t)p + (((uint64_t)1 << k) >> 1)) - (uint64_t)(p < 0);
+    uint32_t r = (uint32_t)(u >> k);
+    return (int32_t)r;
 }
 /** Q16.16 x Q16.16 -> Q16.16. */
 static inline int32_t est_mul_q16(int32_t a, int32_t b) { return est_mul(a, b, 16u); }
