@@ -40,7 +40,7 @@
  * divisions 1 / D, 1 / (1 + kappa), 1 / (3 mu) specialized to their
  * operand ranges.  Stack: <= 256 B in every
  * configuration (checked by make test; tfm_estimator.c: the wheel runs in
- * phases); state: sizeof(tfm_est_t), a few hundred bytes (goal 512 B on
+ * phases); state: sizeof(tfm_est_t), under a kilobyte (goal 1,024 B on
  * the M4).  The figures (instructions per model, stack, state, flash):
  * make bench-core -> docs/PERFORMANCE.md.
  * Table peak friction values are taken clamped to [0, 32) (no tire is near
@@ -248,6 +248,12 @@ typedef struct {
     uint32_t n_sr;            /**< slip axis lengths of the curve tables (0 if absent) */
     uint32_t n_sa;
     uint32_t crc;             /**< CRC-32 of the blob (identifies the calibration) */
+    /* the scalar tables' sums to Q16.16 (est_sum_q16), est_rsh32(sum, r) with
+     * r = 15 - shift: (sum + sum_round) >> sum_rsh, minus sum_bias; r = 0
+     * (the identity) for ROLLING_RADIUS, whose sum is kept */
+    uint32_t sum_round[16];   /**< 2^31 + 2^(r-1) (2^31 for r = 0) */
+    uint32_t sum_bias[16];    /**< 2^31 >> r */
+    uint8_t sum_rsh[16];      /**< r */
 #if defined(__SSE2__) && defined(__GNUC__)
     /* x86-64 form of the trilinear sums (core/tfm_estimator_tables.c), set by
      * init: the scalar tables in the order of its four 4-wide groups (slots
@@ -255,11 +261,6 @@ typedef struct {
      * table 0, and the lane masks (-1 present, 0 absent: its sum is 0) */
     const int16_t *sum_data[16];
     int32_t sum_keep[16];
-    /* and the scalar tables' conversion to Q16.16, est_rsh32(raw, r) with
-     * r = 15 - shift: (raw + sum_round) >> sum_rsh, minus sum_bias */
-    uint32_t sum_round[16];   /**< 2^31 + 2^(r-1) (2^31 for r = 0) */
-    uint32_t sum_bias[16];    /**< 2^31 >> r */
-    uint8_t sum_rsh[16];      /**< r */
     /* and the inputs' shift onto the load, mu and pressure axes,
      * est_shift_cal(x, axis_shift): for a shift >= 0 the clamp [in_lo,
      * in_hi], the left shift in_l and the fill in_low of a clamped high x;

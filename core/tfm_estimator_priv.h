@@ -414,8 +414,9 @@ static inline int32_t est_lm_w00(const est_lm_cell_t *lm)
 /** tfm_estimator_tables.c: parse and check a blob against a configuration. */
 tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *blob,
                                       const tfm_est_config_t *cfg, tfm_est_detail_t *detail);
-/** Value of a scalar table from its trilinear sum in Q(32-out_frac).out_frac,
- *  out_frac in 16..28, saturated. */
+/** The rolling radius' value from its trilinear sum (wk->raw keeps the sum
+ *  for this slot, est_sum_q16) in Q(32-out_frac).out_frac, out_frac in
+ *  16..28, saturated. */
 static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slot,
                                        const int32_t *raw, int32_t out_frac)
 {
@@ -423,23 +424,27 @@ static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slo
      * shift is a calibration constant (est_shift_cal: select-only paths) */
     return est_shift_cal(raw[slot], out_frac - 31 + (int32_t)set->shift[slot]);
 }
-/** Value of a scalar table from its trilinear sum, Q16.16: as
- *  tfm_est_scalar_q(.., 16) for the scalar tables, whose frac_bits are >= 1
- *  (checked by init), so the conversion is one rounding right shift by
- *  frac_bits - 1. */
+/**
+ * A scalar table's trilinear sum (value in Q(frac_bits + 15), |sum| <= 2^30)
+ * in Q16.16, as tfm_est_scalars stores it in wk->raw: est_rsh32(sum,
+ * 15 - shift) (the scalar tables' frac_bits are >= 1, checked by init, so
+ * one rounding right shift by frac_bits - 1) with the slot's constants from
+ * init (sum_round, sum_rsh, sum_bias: no shift count or mask computed per
+ * step; tests/core/test_tfm_estimator_sums.c, every slot); the identity for
+ * the ROLLING_RADIUS slot, whose sum tfm_est_scalar_q takes to Q4.28.
+ */
+static inline int32_t est_sum_q16(const tfm_est_tables_t *set, uint32_t slot, int32_t sum)
+{
+    uint32_t v = (((uint32_t)sum + set->sum_round[slot]) >> set->sum_rsh[slot]) - set->sum_bias[slot];
+    return (int32_t)v;
+}
+/** Value of a scalar table (any slot but ROLLING_RADIUS), Q16.16: converted
+ *  once per step by tfm_est_scalars (est_sum_q16). */
 static inline int32_t tfm_est_scalar(const tfm_est_tables_t *set, uint32_t slot,
                                      const int32_t *raw)
 {
-#if defined(__SSE2__) && defined(__GNUC__)
-    /* x86-64: est_rsh32(raw, 15 - shift) with its per-table constants from
-     * init (a variable shift's count and masks cost x86 about ten
-     * instructions per table; tests/core/test_tfm_estimator_sums.c) */
-    uint32_t v = (((uint32_t)raw[slot] + set->sum_round[slot]) >> set->sum_rsh[slot]) - set->sum_bias[slot];
-    return (int32_t)v;
-#else
-    int32_t r = 15 - (int32_t)set->shift[slot];
-    return est_rsh32(raw[slot], (uint32_t)r);
-#endif
+    (void)set;
+    return raw[slot];
 }
 
 /** tfm_estimator_slip.c */
@@ -501,9 +506,9 @@ typedef struct {
 /** One wheel's values passed between the phases of its step (tfm_estimator.c),
  *  in tfm_est_step's frame (its flags so far are in the wheel's output). */
 typedef struct {
-    int32_t raw[EST_SCALAR_SLOTS]; /**< trilinear sums of the scalar tables (tfm_est_scalars); from
-                                        est_wheel_limits on, the FRICTION_DECAY slot holds
-                                        As |Vx| instead (EST_ASD) */
+    int32_t raw[EST_SCALAR_SLOTS]; /**< the scalar tables' values, Q16.16 (tfm_est_scalars, est_sum_q16;
+                                        ROLLING_RADIUS: its trilinear sum); from est_wheel_limits on,
+                                        the FRICTION_DECAY slot holds As |Vx| instead (EST_ASD) */
     int32_t fz;        /**< vertical load, N, Q20.12, 0..TFM_EST_FZ_MAX_Q12 */
     int32_t mu_road;   /**< road friction potential, Q16.16, 0..2 */
     int32_t lim_b;     /**< friction limit per unit Fz, braking, Q8.24, >= 0 */
@@ -518,9 +523,10 @@ typedef struct {
 /**
  * Trilinear sums of every scalar table present in the set (data != NULL) at
  * the grid cell given by the wheel's (load, road friction) cell wk->lm
- * (est_lm_cell) and the pressure prelookup, into wk->raw: raw[slot] = sum over the 8
+ * (est_lm_cell) and the pressure prelookup, into wk->raw: the sum over the 8
  * corners of value x weight, the weights in Q0.15 summing to exactly 2^15,
- * i.e. the value in Q(frac_bits + 15) (|raw| <= 2^30); 0 for an absent slot.
+ * i.e. the value in Q(frac_bits + 15) (|sum| <= 2^30), converted once to
+ * Q16.16 (est_sum_q16; ROLLING_RADIUS: the sum); 0 for an absent slot.
  * The corner offsets and weights are computed once and kept in registers
  * for all tables (the loop's branch depends on the configuration only).
  */

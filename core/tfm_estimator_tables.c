@@ -201,17 +201,18 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
                 : INT32_MAX;
         }
         set->crc = blob->crc;
+        for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
+            uint32_t r = (uint32_t)(15 - (int32_t)set->shift[slot]) & 31u;
+            r = (slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) ? 0u : r;
+            set->sum_rsh[slot] = (uint8_t)r;
+            set->sum_round[slot] = 0x80000000u + ((1u << r) >> 1);
+            set->sum_bias[slot] = 0x80000000u >> r;
+        }
 #if defined(__SSE2__) && defined(__GNUC__)
         for (uint32_t k = 0u; k < 16u; k++) {
             const int16_t *d = set->data[EST_SUMS_ORDER[k]];
             set->sum_data[k] = (d != NULL) ? d : set->data[0];
             set->sum_keep[k] = (d != NULL) ? -1 : 0;
-        }
-        for (uint32_t slot = 0u; slot < 16u; slot++) {
-            const uint32_t r = (uint32_t)(15 - (int32_t)set->shift[slot]) & 31u;
-            set->sum_rsh[slot] = (uint8_t)r;
-            set->sum_round[slot] = 0x80000000u + ((1u << r) >> 1);
-            set->sum_bias[slot] = 0x80000000u >> r;
         }
         for (uint32_t a = 0u; a < 3u; a++) {
             const int32_t sh = (int32_t)set->axis_shift[a];
@@ -301,14 +302,14 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
     /* slots 0..9 (ids 1..10) are required by every configuration
      * (required_slots), so present in any initialized set: no test */
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
-        raw[slot] = est_cell_sum_dsp(set->data[slot], base, oq, ot, ou, &pw);
+        raw[slot] = est_sum_q16(set, slot, est_cell_sum_dsp(set->data[slot], base, oq, ot, ou, &pw));
     }
     raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
     for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            s = est_cell_sum_dsp(d, base, oq, ot, ou, &pw);
+            s = est_sum_q16(set, slot, est_cell_sum_dsp(d, base, oq, ot, ou, &pw));
         }
         raw[slot] = s;
     }
@@ -347,19 +348,23 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
         raw[13] = r3[0];
         raw[14] = r3[1];
         raw[15] = r3[2];
+        /* each sum to Q16.16 (an absent slot's 0 stays 0) */
+        for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
+            raw[slot] = est_sum_q16(set, slot, raw[slot]);
+        }
     }
 #else
     /* slots 0..9 (ids 1..10) are required by every configuration
      * (required_slots), so present in any initialized set: no test */
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
-        raw[slot] = est_cell_sum_c(&set->data[slot][base], n2, s0, &cw);
+        raw[slot] = est_sum_q16(set, slot, est_cell_sum_c(&set->data[slot][base], n2, s0, &cw));
     }
     raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
     for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            s = est_cell_sum_c(&d[base], n2, s0, &cw);
+            s = est_sum_q16(set, slot, est_cell_sum_c(&d[base], n2, s0, &cw));
         }
         raw[slot] = s;
     }

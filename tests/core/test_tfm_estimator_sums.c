@@ -9,8 +9,8 @@
  * built-in table sets, in configurations where the optional tables (relaxation
  * lengths, rolling radius) are present and absent (absent slots must be 0),
  * at every cell corner and edge fraction and at 10^6 pseudo-random cells and
- * fractions (fixed seed); and the x86-64 conversion of a sum to Q16.16
- * (tfm_est_scalar with constants from init) equals est_rsh32 for every slot,
+ * fractions (fixed seed); and the conversion of a sum to Q16.16
+ * (est_sum_q16 with constants from init) equals est_rsh32 for every slot,
  * and the input shift onto the axes (est_shift_axis) equals est_shift_cal. */
 /* the portable form, renamed (the library's tfm_est_scalars is the one under
  * test); before cmocka.h, whose fail() macro the source's own fail() would hit */
@@ -106,12 +106,13 @@ static void check_set(const tfm_blob_t *blob, const tfm_est_config_t *cfg, uint3
         check_cell(set, rnd32() % (nl - 1u), rnd32() % 65537u, rnd32() % (nm - 1u), rnd32() % 65537u,
                    rnd32() % (np - 1u), rnd32() % 65537u, &absent_seen);
     }
-    /* the conversion of every slot's sum to Q16.16 (x86-64: constants from
-     * init) is est_rsh32(raw, 15 - shift): sums of the range |raw| <= 2^30,
-     * the edges and every value around each rounding step of small sums */
+    /* the conversion of every slot's sum to Q16.16 (est_sum_q16: constants
+     * from init) is est_rsh32(raw, 15 - shift), the identity for the rolling
+     * radius (its sum is kept): sums of the range |raw| <= 2^30, the edges
+     * and every value around each rounding step of small sums */
     for (uint32_t slot = 0; slot < EST_SCALAR_SLOTS; slot++) {
-        const uint32_t r = (uint32_t)(15 - (int32_t)set->shift[slot]);
-        int32_t rawv[EST_SCALAR_SLOTS];
+        const uint32_t r = (slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS))
+                               ? 0u : (uint32_t)(15 - (int32_t)set->shift[slot]);
         for (long i = -70000; i < 200000; i++) {
             int32_t x;
             if (i < 70000) {
@@ -123,10 +124,9 @@ static void check_set(const tfm_blob_t *blob, const tfm_est_config_t *cfg, uint3
             } else {
                 x = (int32_t)(rnd32() % (2u * (1u << 30) + 1u)) - (1 << 30);
             }
-            rawv[slot] = x;
-            if (tfm_est_scalar(set, slot, rawv) != est_rsh32(x, r)) {
-                fail_msg("slot %u: tfm_est_scalar(%d) = %d, est_rsh32(.., %u) = %d", slot, x,
-                         tfm_est_scalar(set, slot, rawv), r, est_rsh32(x, r));
+            if (est_sum_q16(set, slot, x) != est_rsh32(x, r)) {
+                fail_msg("slot %u: est_sum_q16(%d) = %d, est_rsh32(.., %u) = %d", slot, x,
+                         est_sum_q16(set, slot, x), r, est_rsh32(x, r));
             }
         }
     }
