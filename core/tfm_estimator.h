@@ -254,6 +254,16 @@ typedef struct {
     uint32_t sum_round[16];   /**< 2^31 + 2^(r-1) (2^31 for r = 0) */
     uint32_t sum_bias[16];    /**< 2^31 >> r */
     uint8_t sum_rsh[16];      /**< r */
+    /* the inputs' shift onto the load, mu and pressure axes,
+     * est_shift_cal(x, axis_shift) (est_shift_axis): for a shift l >= 0 the
+     * clamp to [-in_a - 1, in_a], the left shift by in_sh and the fill in_b
+     * of a clamped high x; for a shift -r < 0 the rounding right shift as
+     * for the sums (in_a = 2^31 + 2^(r-1), in_sh = r, in_b = 2^31 >> r) */
+    uint32_t in_a[3];         /**< l: 2^(31-l) - 1; r: 2^31 + 2^(r-1) */
+    uint32_t in_b[3];         /**< l: 2^l - 1; r: 2^31 >> r */
+    uint8_t in_sh[3];         /**< l or r */
+    uint8_t in_left[3];       /**< 1: shift >= 0 */
+    uint8_t in_reserved[2];
 #if defined(__SSE2__) && defined(__GNUC__)
     /* x86-64 form of the trilinear sums (core/tfm_estimator_tables.c), set by
      * init: the scalar tables in the order of its four 4-wide groups (slots
@@ -261,18 +271,6 @@ typedef struct {
      * table 0, and the lane masks (-1 present, 0 absent: its sum is 0) */
     const int16_t *sum_data[16];
     int32_t sum_keep[16];
-    /* and the inputs' shift onto the load, mu and pressure axes,
-     * est_shift_cal(x, axis_shift): for a shift >= 0 the clamp [in_lo,
-     * in_hi], the left shift in_l and the fill in_low of a clamped high x;
-     * for a shift < 0 the rounding right shift as for the sums */
-    int32_t in_lo[3];
-    int32_t in_hi[3];
-    uint32_t in_low[3];
-    uint32_t in_round[3];
-    uint32_t in_bias[3];
-    uint8_t in_l[3];
-    uint8_t in_rsh[3];
-    uint8_t in_left[3];       /**< 1: shift >= 0 */
 #endif
 } tfm_est_tables_t;
 

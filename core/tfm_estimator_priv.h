@@ -194,22 +194,21 @@ static inline int32_t est_shift_cal(int32_t x, int32_t sh)
 }
 
 /** est_shift_cal(x, set->axis_shift[a]) for the input of scalar axis a
- *  (load, mu, pressure); x86-64 with the axis's constants from init (the
- *  same value: tests/core/test_tfm_estimator_sums.c). */
+ *  (load, mu, pressure) with the axis's constants from init (the same
+ *  value: tests/core/test_tfm_estimator_sums.c): no shift count, bound or
+ *  mask computed per step. */
 static inline int32_t est_shift_axis(const tfm_est_tables_t *set, uint32_t a, int32_t x)
 {
-#if defined(__SSE2__) && defined(__GNUC__)
     uint32_t u;
+    const uint32_t sh = set->in_sh[a];
     if (set->in_left[a] != 0u) {
-        uint32_t fill = (0u - (uint32_t)(x > set->in_hi[a])) & set->in_low[a];
-        u = ((uint32_t)est_clamp(x, set->in_lo[a], set->in_hi[a]) << set->in_l[a]) | fill;
+        const int32_t hi = (int32_t)set->in_a[a];     /* largest x whose x 2^l fits */
+        uint32_t fill = (0u - (uint32_t)(x > hi)) & set->in_b[a];
+        u = ((uint32_t)est_clamp(x, -hi - 1, hi) << sh) | fill;
     } else {
-        u = (((uint32_t)x + set->in_round[a]) >> set->in_rsh[a]) - set->in_bias[a];
+        u = (((uint32_t)x + set->in_a[a]) >> sh) - set->in_b[a];
     }
     return (int32_t)u;
-#else
-    return est_shift_cal(x, set->axis_shift[a]);
-#endif
 }
 
 /** x * 2^sh (sh > 0, saturated) or round(x / 2^-sh) (sh < 0); sh in -31..31,

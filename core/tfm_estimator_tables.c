@@ -208,24 +208,21 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
             set->sum_round[slot] = 0x80000000u + ((1u << r) >> 1);
             set->sum_bias[slot] = 0x80000000u >> r;
         }
+        for (uint32_t a = 0u; a < 3u; a++) {
+            const int32_t sh = (int32_t)set->axis_shift[a];
+            const uint32_t l = (uint32_t)est_clamp(sh, 0, 31);
+            const uint32_t r = (uint32_t)est_clamp(-sh, 0, 31);
+            const uint32_t left = (sh >= 0) ? 1u : 0u;
+            set->in_left[a] = (uint8_t)left;
+            set->in_sh[a] = (uint8_t)((left != 0u) ? l : r);
+            set->in_a[a] = (left != 0u) ? (0x7FFFFFFFu >> l) : (0x80000000u + ((1u << r) >> 1));
+            set->in_b[a] = (left != 0u) ? ((1u << l) - 1u) : (0x80000000u >> r);
+        }
 #if defined(__SSE2__) && defined(__GNUC__)
         for (uint32_t k = 0u; k < 16u; k++) {
             const int16_t *d = set->data[EST_SUMS_ORDER[k]];
             set->sum_data[k] = (d != NULL) ? d : set->data[0];
             set->sum_keep[k] = (d != NULL) ? -1 : 0;
-        }
-        for (uint32_t a = 0u; a < 3u; a++) {
-            const int32_t sh = (int32_t)set->axis_shift[a];
-            const uint32_t l = (uint32_t)est_clamp(sh, 0, 31);
-            const uint32_t r = (uint32_t)est_clamp(-sh, 0, 31);
-            set->in_left[a] = (uint8_t)((sh >= 0) ? 1u : 0u);
-            set->in_l[a] = (uint8_t)l;
-            set->in_hi[a] = (int32_t)(0x7FFFFFFFu >> l);
-            set->in_lo[a] = -set->in_hi[a] - 1;
-            set->in_low[a] = (1u << l) - 1u;
-            set->in_rsh[a] = (uint8_t)r;
-            set->in_round[a] = 0x80000000u + ((1u << r) >> 1);
-            set->in_bias[a] = 0x80000000u >> r;
         }
 #endif
     } else {

@@ -130,7 +130,7 @@ static void check_set(const tfm_blob_t *blob, const tfm_est_config_t *cfg, uint3
             }
         }
     }
-    /* the inputs' shift onto the scalar axes (x86-64: constants from init)
+    /* the inputs' shift onto the scalar axes (est_shift_axis: constants from init)
      * is est_shift_cal with the axis's shift, for every x of 18 bits, the
      * int32 edges and 10^5 random values */
     for (uint32_t a = 0; a < 3u; a++) {
