@@ -113,10 +113,12 @@ static inline int32_t est_cell_sum_dsp(const int16_t *d, uint32_t base, uint32_t
     uint32_t vq;
     uint32_t vt;
     uint32_t vu;
+    const uint8_t *bt = &b[ot];
+    (void)ou;
     (void)memcpy(&vp, b, 4u);
     (void)memcpy(&vq, &b[oq], 4u);
-    (void)memcpy(&vt, &b[ot], 4u);
-    (void)memcpy(&vu, &b[ou], 4u);
+    (void)memcpy(&vt, bt, 4u);
+    (void)memcpy(&vu, &bt[oq], 4u);
     int32_t acc = __builtin_arm_smuad((int)vp, (int)pw->wp);
     acc = __builtin_arm_smlad((int)vq, (int)pw->wq, acc);
     acc = __builtin_arm_smlad((int)vt, (int)pw->wt, acc);
