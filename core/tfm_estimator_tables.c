@@ -297,11 +297,16 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
     const uint32_t ot = s0 * 2u;
     const uint32_t ou = ot + oq;
     /* slots 0..9 (ids 1..10) are required by every configuration
-     * (required_slots), so present in any initialized set: no test */
+     * (required_slots), so present in any initialized set: no test.  Both
+     * loops unrolled (gcc's pragma; other compilers ignore it): each slot's
+     * table pointer and conversion constants become fixed offsets, no loop
+     * counter competes for the registers of the weights and offsets */
+#pragma GCC unroll 10
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
         raw[slot] = est_sum_q16(set, slot, est_cell_sum_dsp(set->data[slot], base, oq, ot, ou, &pw));
     }
     raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
+#pragma GCC unroll 5
     for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
