@@ -16,7 +16,9 @@
  * the host build, -6.7 % of the estimator step) and the portable C sums for
  * every other target (TFM_EST_PORTABLE_SUMS forces them;
  * tests/core/test_tfm_estimator_sums.c compares them with the form of the
- * build on every cell corner and 10^6 random cells).
+ * build on every cell corner and 10^6 random cells).  Each form converts
+ * every sum once to the table's value in Q16.16 (est_sum_q16, constants
+ * from init), the step's phases read the values.
  */
 #include <stddef.h>
 #include <string.h>
