@@ -204,8 +204,11 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
         }
         set->crc = blob->crc;
         for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
-            uint32_t r = (uint32_t)(15 - (int32_t)set->shift[slot]) & 31u;
-            r = (slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) ? 0u : r;
+            const int32_t rs = 15 - (int32_t)set->shift[slot];
+            uint32_t r = (uint32_t)rs & 31u;
+            if (slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) {
+                r = 0u;   /* the sum is kept (tfm_est_scalar_q) */
+            }
             set->sum_rsh[slot] = (uint8_t)r;
             set->sum_round[slot] = 0x80000000u + ((1u << r) >> 1);
             set->sum_bias[slot] = 0x80000000u >> r;
@@ -214,11 +217,17 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
             const int32_t sh = (int32_t)set->axis_shift[a];
             const uint32_t l = (uint32_t)est_clamp(sh, 0, 31);
             const uint32_t r = (uint32_t)est_clamp(-sh, 0, 31);
-            const uint32_t left = (sh >= 0) ? 1u : 0u;
-            set->in_left[a] = (uint8_t)left;
-            set->in_sh[a] = (uint8_t)((left != 0u) ? l : r);
-            set->in_a[a] = (left != 0u) ? (0x7FFFFFFFu >> l) : (0x80000000u + ((1u << r) >> 1));
-            set->in_b[a] = (left != 0u) ? ((1u << l) - 1u) : (0x80000000u >> r);
+            if (sh >= 0) {
+                set->in_left[a] = 1u;
+                set->in_sh[a] = (uint8_t)l;
+                set->in_a[a] = 0x7FFFFFFFu >> l;
+                set->in_b[a] = (1u << l) - 1u;
+            } else {
+                set->in_left[a] = 0u;
+                set->in_sh[a] = (uint8_t)r;
+                set->in_a[a] = 0x80000000u + ((1u << r) >> 1);
+                set->in_b[a] = 0x80000000u >> r;
+            }
         }
 #if defined(__SSE2__) && defined(__GNUC__)
         for (uint32_t k = 0u; k < 16u; k++) {
