@@ -118,14 +118,16 @@ static inline int32_t est_mul_b(int32_t a, int32_t b, uint32_t k)
 }
 /** est_mul without the saturation (same rounding, half away from zero):
  *  the same value as est_mul when |a b| < 2^(31 + k) - 2^(k - 1), which the
- *  caller proves; k in 1..32. */
+ *  caller proves; k in 1..32.  floor((p + 2^(k-1) - [p < 0]) / 2^k) (est_mul)
+ *  in a logical shift of the two's-complement word: for k <= 32 the low 32
+ *  bits of the logical and the arithmetic shift are the same (they differ in
+ *  the top k bits only), and the result fits them by the caller's bound. */
 static inline int32_t est_mul_sb(int32_t a, int32_t b, uint32_t k)
 {
     int64_t p = (int64_t)a * (int64_t)b;
-    uint64_t m = 0u - (uint64_t)(p < 0);
-    uint64_t u = ((uint64_t)p ^ m) - m;
-    uint32_t r = (uint32_t)((u + (((uint64_t)1 << k) >> 1)) >> k);
-    return est_signed((int32_t)r, (uint32_t)(p < 0));
+    uint64_t u = ((uint64_t)p + (((uint64_t)1 << k) >> 1)) - (uint64_t)(p < 0);
+    uint32_t r = (uint32_t)(u >> k);
+    return (int32_t)r;
 }
 /** Q16.16 x Q16.16 -> Q16.16. */
 static inline int32_t est_mul_q16(int32_t a, int32_t b) { return est_mul(a, b, 16u); }
@@ -192,22 +194,21 @@ static inline int32_t est_shift_cal(int32_t x, int32_t sh)
 }
 
 /** est_shift_cal(x, set->axis_shift[a]) for the input of scalar axis a
- *  (load, mu, pressure); x86-64 with the axis's constants from init (the
- *  same value: tests/core/test_tfm_estimator_sums.c). */
+ *  (load, mu, pressure) with the axis's constants from init (the same
+ *  value: tests/core/test_tfm_estimator_sums.c): no shift count, bound or
+ *  mask computed per step. */
 static inline int32_t est_shift_axis(const tfm_est_tables_t *set, uint32_t a, int32_t x)
 {
-#if defined(__SSE2__) && defined(__GNUC__)
     uint32_t u;
+    const uint32_t sh = set->in_sh[a];
     if (set->in_left[a] != 0u) {
-        uint32_t fill = (0u - (uint32_t)(x > set->in_hi[a])) & set->in_low[a];
-        u = ((uint32_t)est_clamp(x, set->in_lo[a], set->in_hi[a]) << set->in_l[a]) | fill;
+        const int32_t hi = (int32_t)set->in_a[a];     /* largest x whose x 2^l fits */
+        uint32_t fill = (0u - (uint32_t)(x > hi)) & set->in_b[a];
+        u = ((uint32_t)est_clamp(x, -hi - 1, hi) << sh) | fill;
     } else {
-        u = (((uint32_t)x + set->in_round[a]) >> set->in_rsh[a]) - set->in_bias[a];
+        u = (((uint32_t)x + set->in_a[a]) >> sh) - set->in_b[a];
     }
     return (int32_t)u;
-#else
-    return est_shift_cal(x, set->axis_shift[a]);
-#endif
 }
 
 /** x * 2^sh (sh > 0, saturated) or round(x / 2^-sh) (sh < 0); sh in -31..31,
@@ -412,8 +413,9 @@ static inline int32_t est_lm_w00(const est_lm_cell_t *lm)
 /** tfm_estimator_tables.c: parse and check a blob against a configuration. */
 tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *blob,
                                       const tfm_est_config_t *cfg, tfm_est_detail_t *detail);
-/** Value of a scalar table from its trilinear sum in Q(32-out_frac).out_frac,
- *  out_frac in 16..28, saturated. */
+/** The rolling radius' value from its trilinear sum (wk->raw keeps the sum
+ *  for this slot, est_sum_q16) in Q(32-out_frac).out_frac, out_frac in
+ *  16..28, saturated. */
 static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slot,
                                        const int32_t *raw, int32_t out_frac)
 {
@@ -421,23 +423,27 @@ static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slo
      * shift is a calibration constant (est_shift_cal: select-only paths) */
     return est_shift_cal(raw[slot], out_frac - 31 + (int32_t)set->shift[slot]);
 }
-/** Value of a scalar table from its trilinear sum, Q16.16: as
- *  tfm_est_scalar_q(.., 16) for the scalar tables, whose frac_bits are >= 1
- *  (checked by init), so the conversion is one rounding right shift by
- *  frac_bits - 1. */
+/**
+ * A scalar table's trilinear sum (value in Q(frac_bits + 15), |sum| <= 2^30)
+ * in Q16.16, as tfm_est_scalars stores it in wk->raw: est_rsh32(sum,
+ * 15 - shift) (the scalar tables' frac_bits are >= 1, checked by init, so
+ * one rounding right shift by frac_bits - 1) with the slot's constants from
+ * init (sum_round, sum_rsh, sum_bias: no shift count or mask computed per
+ * step; tests/core/test_tfm_estimator_sums.c, every slot); the identity for
+ * the ROLLING_RADIUS slot, whose sum tfm_est_scalar_q takes to Q4.28.
+ */
+static inline int32_t est_sum_q16(const tfm_est_tables_t *set, uint32_t slot, int32_t sum)
+{
+    uint32_t v = (((uint32_t)sum + set->sum_round[slot]) >> set->sum_rsh[slot]) - set->sum_bias[slot];
+    return (int32_t)v;
+}
+/** Value of a scalar table (any slot but ROLLING_RADIUS), Q16.16: converted
+ *  once per step by tfm_est_scalars (est_sum_q16). */
 static inline int32_t tfm_est_scalar(const tfm_est_tables_t *set, uint32_t slot,
                                      const int32_t *raw)
 {
-#if defined(__SSE2__) && defined(__GNUC__)
-    /* x86-64: est_rsh32(raw, 15 - shift) with its per-table constants from
-     * init (a variable shift's count and masks cost x86 about ten
-     * instructions per table; tests/core/test_tfm_estimator_sums.c) */
-    uint32_t v = (((uint32_t)raw[slot] + set->sum_round[slot]) >> set->sum_rsh[slot]) - set->sum_bias[slot];
-    return (int32_t)v;
-#else
-    int32_t r = 15 - (int32_t)set->shift[slot];
-    return est_rsh32(raw[slot], (uint32_t)r);
-#endif
+    (void)set;
+    return raw[slot];
 }
 
 /** tfm_estimator_slip.c */
@@ -499,9 +505,9 @@ typedef struct {
 /** One wheel's values passed between the phases of its step (tfm_estimator.c),
  *  in tfm_est_step's frame (its flags so far are in the wheel's output). */
 typedef struct {
-    int32_t raw[EST_SCALAR_SLOTS]; /**< trilinear sums of the scalar tables (tfm_est_scalars); from
-                                        est_wheel_limits on, the FRICTION_DECAY slot holds
-                                        As |Vx| instead (EST_ASD) */
+    int32_t raw[EST_SCALAR_SLOTS]; /**< the scalar tables' values, Q16.16 (tfm_est_scalars, est_sum_q16;
+                                        ROLLING_RADIUS: its trilinear sum); from est_wheel_limits on,
+                                        the FRICTION_DECAY slot holds As |Vx| instead (EST_ASD) */
     int32_t fz;        /**< vertical load, N, Q20.12, 0..TFM_EST_FZ_MAX_Q12 */
     int32_t mu_road;   /**< road friction potential, Q16.16, 0..2 */
     int32_t lim_b;     /**< friction limit per unit Fz, braking, Q8.24, >= 0 */
@@ -516,9 +522,10 @@ typedef struct {
 /**
  * Trilinear sums of every scalar table present in the set (data != NULL) at
  * the grid cell given by the wheel's (load, road friction) cell wk->lm
- * (est_lm_cell) and the pressure prelookup, into wk->raw: raw[slot] = sum over the 8
+ * (est_lm_cell) and the pressure prelookup, into wk->raw: the sum over the 8
  * corners of value x weight, the weights in Q0.15 summing to exactly 2^15,
- * i.e. the value in Q(frac_bits + 15) (|raw| <= 2^30); 0 for an absent slot.
+ * i.e. the value in Q(frac_bits + 15) (|sum| <= 2^30), converted once to
+ * Q16.16 (est_sum_q16; ROLLING_RADIUS: the sum); 0 for an absent slot.
  * The corner offsets and weights are computed once and kept in registers
  * for all tables (the loop's branch depends on the configuration only).
  */

@@ -16,7 +16,9 @@
  * the host build, -6.7 % of the estimator step) and the portable C sums for
  * every other target (TFM_EST_PORTABLE_SUMS forces them;
  * tests/core/test_tfm_estimator_sums.c compares them with the form of the
- * build on every cell corner and 10^6 random cells).
+ * build on every cell corner and 10^6 random cells).  Each form converts
+ * every sum once to the table's value in Q16.16 (est_sum_q16, constants
+ * from init), the step's phases read the values.
  */
 #include <stddef.h>
 #include <string.h>
@@ -201,14 +203,12 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
                 : INT32_MAX;
         }
         set->crc = blob->crc;
-#if defined(__SSE2__) && defined(__GNUC__)
-        for (uint32_t k = 0u; k < 16u; k++) {
-            const int16_t *d = set->data[EST_SUMS_ORDER[k]];
-            set->sum_data[k] = (d != NULL) ? d : set->data[0];
-            set->sum_keep[k] = (d != NULL) ? -1 : 0;
-        }
-        for (uint32_t slot = 0u; slot < 16u; slot++) {
-            const uint32_t r = (uint32_t)(15 - (int32_t)set->shift[slot]) & 31u;
+        for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
+            const int32_t rs = 15 - (int32_t)set->shift[slot];
+            uint32_t r = (uint32_t)rs & 31u;
+            if (slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) {
+                r = 0u;   /* the sum is kept (tfm_est_scalar_q) */
+            }
             set->sum_rsh[slot] = (uint8_t)r;
             set->sum_round[slot] = 0x80000000u + ((1u << r) >> 1);
             set->sum_bias[slot] = 0x80000000u >> r;
@@ -217,14 +217,23 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
             const int32_t sh = (int32_t)set->axis_shift[a];
             const uint32_t l = (uint32_t)est_clamp(sh, 0, 31);
             const uint32_t r = (uint32_t)est_clamp(-sh, 0, 31);
-            set->in_left[a] = (uint8_t)((sh >= 0) ? 1u : 0u);
-            set->in_l[a] = (uint8_t)l;
-            set->in_hi[a] = (int32_t)(0x7FFFFFFFu >> l);
-            set->in_lo[a] = -set->in_hi[a] - 1;
-            set->in_low[a] = (1u << l) - 1u;
-            set->in_rsh[a] = (uint8_t)r;
-            set->in_round[a] = 0x80000000u + ((1u << r) >> 1);
-            set->in_bias[a] = 0x80000000u >> r;
+            if (sh >= 0) {
+                set->in_left[a] = 1u;
+                set->in_sh[a] = (uint8_t)l;
+                set->in_a[a] = 0x7FFFFFFFu >> l;
+                set->in_b[a] = (1u << l) - 1u;
+            } else {
+                set->in_left[a] = 0u;
+                set->in_sh[a] = (uint8_t)r;
+                set->in_a[a] = 0x80000000u + ((1u << r) >> 1);
+                set->in_b[a] = 0x80000000u >> r;
+            }
+        }
+#if defined(__SSE2__) && defined(__GNUC__)
+        for (uint32_t k = 0u; k < 16u; k++) {
+            const int16_t *d = set->data[EST_SUMS_ORDER[k]];
+            set->sum_data[k] = (d != NULL) ? d : set->data[0];
+            set->sum_keep[k] = (d != NULL) ? -1 : 0;
         }
 #endif
     } else {
@@ -299,16 +308,21 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
     const uint32_t ot = s0 * 2u;
     const uint32_t ou = ot + oq;
     /* slots 0..9 (ids 1..10) are required by every configuration
-     * (required_slots), so present in any initialized set: no test */
+     * (required_slots), so present in any initialized set: no test.  Both
+     * loops unrolled (gcc's pragma; other compilers ignore it): each slot's
+     * table pointer and conversion constants become fixed offsets, no loop
+     * counter competes for the registers of the weights and offsets */
+#pragma GCC unroll 10
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
-        raw[slot] = est_cell_sum_dsp(set->data[slot], base, oq, ot, ou, &pw);
+        raw[slot] = est_sum_q16(set, slot, est_cell_sum_dsp(set->data[slot], base, oq, ot, ou, &pw));
     }
     raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
+#pragma GCC unroll 5
     for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            s = est_cell_sum_dsp(d, base, oq, ot, ou, &pw);
+            s = est_sum_q16(set, slot, est_cell_sum_dsp(d, base, oq, ot, ou, &pw));
         }
         raw[slot] = s;
     }
@@ -347,19 +361,23 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
         raw[13] = r3[0];
         raw[14] = r3[1];
         raw[15] = r3[2];
+        /* each sum to Q16.16 (an absent slot's 0 stays 0) */
+        for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
+            raw[slot] = est_sum_q16(set, slot, raw[slot]);
+        }
     }
 #else
     /* slots 0..9 (ids 1..10) are required by every configuration
      * (required_slots), so present in any initialized set: no test */
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
-        raw[slot] = est_cell_sum_c(&set->data[slot][base], n2, s0, &cw);
+        raw[slot] = est_sum_q16(set, slot, est_cell_sum_c(&set->data[slot][base], n2, s0, &cw));
     }
     raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
     for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
         const int16_t *d = set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            s = est_cell_sum_c(&d[base], n2, s0, &cw);
+            s = est_sum_q16(set, slot, est_cell_sum_c(&d[base], n2, s0, &cw));
         }
         raw[slot] = s;
     }
