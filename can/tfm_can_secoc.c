@@ -36,26 +36,25 @@ static uint32_t sat_inc(uint32_t v)
     return (v == UINT32_MAX) ? v : (v + 1u);
 }
 
-/* the full CMAC of an authentic frame's data to authenticator */
+/* the full CMAC of an authentic frame's data to authenticator, assembled in
+ * m (the receiver's state, or the sender's buffer: no message on the stack) */
 static void auth_mac(const tfm_cmac_t *cmac, uint32_t data_id, const uint8_t payload[8], uint32_t trip,
-                     uint32_t count, uint8_t mac[TFM_CMAC_SIZE])
+                     uint32_t count, uint8_t m[TFM_SECOC_AUTH_MSG_BYTES], uint8_t mac[TFM_CMAC_SIZE])
 {
-    uint8_t m[18];
     put_be16(&m[0], data_id);
     (void)memcpy(&m[2], payload, 8u);
     put_be32(&m[10], trip);
     put_be32(&m[14], count);
-    tfm_cmac(cmac, m, (uint32_t)sizeof m, mac);
+    tfm_cmac(cmac, m, TFM_SECOC_AUTH_MSG_BYTES, mac);
 }
 
 static void sync_mac(const tfm_cmac_t *cmac, uint32_t data_id, uint32_t trip, uint32_t count,
-                     uint8_t mac[TFM_CMAC_SIZE])
+                     uint8_t m[TFM_SECOC_AUTH_MSG_BYTES], uint8_t mac[TFM_CMAC_SIZE])
 {
-    uint8_t m[10];
     put_be16(&m[0], data_id);
     put_be32(&m[2], trip);
     put_be32(&m[6], count);
-    tfm_cmac(cmac, m, (uint32_t)sizeof m, mac);
+    tfm_cmac(cmac, m, TFM_SECOC_SYNC_MSG_BYTES, mac);
 }
 
 /* constant-time compare of n bytes */
@@ -147,15 +146,14 @@ static void new_trip(tfm_can_secoc_t *s, uint32_t trip, uint32_t count, uint32_t
 static tfm_can_secoc_result_t on_sync(tfm_can_secoc_t *s, const tfm_can_frame_t *f, uint32_t now_us)
 {
     tfm_can_secoc_result_t r;
-    uint8_t mac[TFM_CMAC_SIZE];
     const uint32_t trip = (uint32_t)f->data[0] | ((uint32_t)f->data[1] << 8);
     const uint32_t count = (uint32_t)f->data[2] | ((uint32_t)f->data[3] << 8) | ((uint32_t)f->data[4] << 16);
     if (f->len != 8u) {
         r = TFM_SECOC_REJECT_DLC;
         s->c.mac = sat_inc(s->c.mac);
     } else {
-        sync_mac(&s->cmac, TFM_CAN_SECOC_SYNC_DATA_ID, trip, count, mac);
-        if (same(mac, &f->data[5], TFM_SECOC_SYNC_MAC_BYTES) == 0u) {
+        sync_mac(&s->cmac, TFM_CAN_SECOC_SYNC_DATA_ID, trip, count, s->msg, s->mac);
+        if (same(s->mac, &f->data[5], TFM_SECOC_SYNC_MAC_BYTES) == 0u) {
             r = TFM_SECOC_REJECT_MAC;
             s->c.mac = sat_inc(s->c.mac);
         } else if ((trip < s->trip_floor) || ((s->trip_known != 0u) && (trip < s->trip))) {
@@ -201,10 +199,9 @@ static tfm_can_secoc_result_t on_auth(tfm_can_secoc_t *s, uint32_t k, const tfm_
         const uint32_t next = s->trip + 1u;
         const uint32_t is_next = (uint32_t)(trip_lsb == (next & 3u));
         const uint32_t trip = (is_next != 0u) ? next : s->trip;
-        uint8_t mac[TFM_CMAC_SIZE];
-        auth_mac(&s->cmac, e->data_id, sl->data, trip, count, mac);
+        auth_mac(&s->cmac, e->data_id, sl->data, trip, count, s->msg, s->mac);
         sl->held = 0u; /* authenticated or refused: the held frame is used up */
-        if (same(mac, &f->data[4], TFM_SECOC_MAC_BYTES) == 0u) {
+        if (same(s->mac, &f->data[4], TFM_SECOC_MAC_BYTES) == 0u) {
             r = TFM_SECOC_REJECT_MAC;
             s->c.mac = sat_inc(s->c.mac);
         } else if ((is_next == 0u) && (trip_lsb != (s->trip & 3u))) {
@@ -288,8 +285,9 @@ void tfm_can_secoc_tick(tfm_can_secoc_t *s, uint32_t now_us)
 void tfm_can_secoc_protect(const tfm_cmac_t *cmac, const tfm_can_secoc_entry_t *entry, const tfm_can_frame_t *authentic,
                            uint32_t trip, uint32_t count, tfm_can_frame_t *auth)
 {
+    uint8_t m[TFM_SECOC_AUTH_MSG_BYTES];
     uint8_t mac[TFM_CMAC_SIZE];
-    auth_mac(cmac, entry->data_id, authentic->data, trip, count & TFM_SECOC_COUNT_MAX, mac);
+    auth_mac(cmac, entry->data_id, authentic->data, trip, count & TFM_SECOC_COUNT_MAX, m, mac);
     (void)memset(auth, 0, sizeof *auth);
     auth->id = entry->auth_id;
     auth->len = 8u;
@@ -303,10 +301,11 @@ void tfm_can_secoc_protect(const tfm_cmac_t *cmac, const tfm_can_secoc_entry_t *
 void tfm_can_secoc_sync_frame(const tfm_cmac_t *cmac, uint32_t sync_id, uint16_t sync_data_id, uint32_t trip,
                               uint32_t count, tfm_can_frame_t *sync)
 {
+    uint8_t m[TFM_SECOC_AUTH_MSG_BYTES];
     uint8_t mac[TFM_CMAC_SIZE];
     const uint32_t t = trip & 0xFFFFu;
     const uint32_t c = count & TFM_SECOC_COUNT_MAX;
-    sync_mac(cmac, sync_data_id, t, c, mac);
+    sync_mac(cmac, sync_data_id, t, c, m, mac);
     (void)memset(sync, 0, sizeof *sync);
     sync->id = sync_id;
     sync->len = 8u;

@@ -77,6 +77,8 @@ extern "C" {
 #define TFM_SECOC_PAIR_US 2000u         /**< an input frame waits this long for its authenticator */
 #define TFM_SECOC_MAX_SLOTS 16u
 #define TFM_SECOC_PERIOD_US 10000u      /**< the sender's period count step */
+#define TFM_SECOC_AUTH_MSG_BYTES 18u    /**< DataId || authentic frame || Trip || FreshnessCount */
+#define TFM_SECOC_SYNC_MSG_BYTES 10u    /**< sync DataId || Trip || SyncCount */
 
 /** One authenticator frame of the DBC (generated: can/tfm_can_secoc_table.c). */
 typedef struct {
@@ -141,6 +143,10 @@ typedef struct {
     const tfm_can_secoc_entry_t *table;
     tfm_can_secoc_slot_t slot[TFM_SECOC_MAX_SLOTS];
     tfm_can_secoc_counters_t c;
+    /* scratch of one verification (the data to authenticator and its CMAC):
+     * here, not on the receive path's stack; no key material */
+    uint8_t msg[TFM_SECOC_AUTH_MSG_BYTES];
+    uint8_t mac[TFM_CMAC_SIZE];
 } tfm_can_secoc_t;
 
 /** Set up: key (16 bytes; NULL with mode off), the generated table and its

@@ -198,24 +198,30 @@ static uint32_t col_rot3(uint32_t x)
 
 /* MixColumns (FIPS 197 eq. 5.6): b_r = 2 (a_r ^ a_r+1) ^ a_r+1 ^ a_r+2 ^ a_r+3;
  * the doubling in GF(2^8) mod x^8 + x^4 + x^3 + x + 1 moves plane i to i + 1
- * and feeds plane 7 back into planes 0, 1, 3, 4 */
+ * and feeds plane 7 back into planes 0, 1, 3, 4. In place, from plane 7 down:
+ * new plane i needs old planes i and i - 1 only (and old plane 7's doubled
+ * term, kept in t7), so no plane array on the stack. */
+static uint32_t mix_rest(uint32_t x)
+{
+    return col_rot1(x) ^ col_rot2(x) ^ col_rot3(x);
+}
+
+static uint32_t mix_t(uint32_t x)
+{
+    return x ^ col_rot1(x);
+}
+
 static void mix_columns(uint32_t q[8])
 {
-    uint32_t t[8];
-    uint32_t rest[8];
-    for (uint32_t i = 0u; i < 8u; i++) {
-        const uint32_t r1 = col_rot1(q[i]);
-        t[i] = q[i] ^ r1;
-        rest[i] = r1 ^ col_rot2(q[i]) ^ col_rot3(q[i]);
-    }
-    q[0] = t[7] ^ rest[0];
-    q[1] = t[0] ^ t[7] ^ rest[1];
-    q[2] = t[1] ^ rest[2];
-    q[3] = t[2] ^ t[7] ^ rest[3];
-    q[4] = t[3] ^ t[7] ^ rest[4];
-    q[5] = t[4] ^ rest[5];
-    q[6] = t[5] ^ rest[6];
-    q[7] = t[6] ^ rest[7];
+    const uint32_t t7 = mix_t(q[7]);
+    q[7] = mix_t(q[6]) ^ mix_rest(q[7]);
+    q[6] = mix_t(q[5]) ^ mix_rest(q[6]);
+    q[5] = mix_t(q[4]) ^ mix_rest(q[5]);
+    q[4] = mix_t(q[3]) ^ t7 ^ mix_rest(q[4]);
+    q[3] = mix_t(q[2]) ^ t7 ^ mix_rest(q[3]);
+    q[2] = mix_t(q[1]) ^ mix_rest(q[2]);
+    q[1] = mix_t(q[0]) ^ t7 ^ mix_rest(q[1]);
+    q[0] = t7 ^ mix_rest(q[0]);
 }
 
 /* bit i of each of the 8 bytes of x (byte p at bits 8p) gathered into bits
@@ -227,7 +233,8 @@ static uint32_t gather8(uint64_t x, uint32_t i)
     return (uint32_t)((y * 0x0102040810204080ULL) >> 56);
 }
 
-static void to_planes(const uint8_t b[TFM_AES_BLOCK_SIZE], uint32_t q[8])
+/* q ^= the bit planes of b (the transposition is linear) */
+static void xor_planes(const uint8_t b[TFM_AES_BLOCK_SIZE], uint32_t q[8])
 {
     uint64_t lo = 0u;
     uint64_t hi = 0u;
@@ -237,8 +244,16 @@ static void to_planes(const uint8_t b[TFM_AES_BLOCK_SIZE], uint32_t q[8])
         hi |= (uint64_t)b[8u + k] << sh;
     }
     for (uint32_t i = 0u; i < 8u; i++) {
-        q[i] = gather8(lo, i) | (gather8(hi, i) << 8);
+        q[i] ^= gather8(lo, i) | (gather8(hi, i) << 8);
     }
+}
+
+static void to_planes(const uint8_t b[TFM_AES_BLOCK_SIZE], uint32_t q[8])
+{
+    for (uint32_t i = 0u; i < 8u; i++) {
+        q[i] = 0u;
+    }
+    xor_planes(b, q);
 }
 
 static void from_planes(const uint32_t q[8], uint8_t b[TFM_AES_BLOCK_SIZE])
@@ -358,14 +373,11 @@ void tfm_aes128_cbc_mac(const tfm_aes128_t *ctx, const uint8_t *blocks, uint32_t
                         uint8_t out[TFM_AES_BLOCK_SIZE])
 {
     /* the chaining value stays in bit planes: a block is XORed in its planes
-     * (the transposition is linear), one conversion back at the end */
+     * (the transposition is linear), one conversion back at the end; `last`
+     * is read before `out` is written (they may be the same buffer) */
     uint32_t q[8] = {0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u};
-    uint32_t m[8];
     for (uint32_t b = 0u; b <= n; b++) {
-        to_planes((b < n) ? &blocks[b * TFM_AES_BLOCK_SIZE] : last, m);
-        for (uint32_t i = 0u; i < 8u; i++) {
-            q[i] ^= m[i];
-        }
+        xor_planes((b < n) ? &blocks[b * TFM_AES_BLOCK_SIZE] : last, q);
         encrypt_planes(ctx, q);
     }
     from_planes(q, out);

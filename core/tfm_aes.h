@@ -47,7 +47,8 @@ void tfm_aes128_encrypt(const tfm_aes128_t *ctx, const uint8_t in[TFM_AES_BLOCK_
                         uint8_t out[TFM_AES_BLOCK_SIZE]);
 
 /** CBC-MAC (the core of CMAC, RFC 4493 sec. 2.4): X = 0; X = AES(X ^ M_i) for
- *  the n full blocks at `blocks` and then for `last`; out = X. */
+ *  the n full blocks at `blocks` and then for `last`; out = X (out may be `last`).
+ *  Stack: the chaining value only (32 bytes of bit planes). */
 void tfm_aes128_cbc_mac(const tfm_aes128_t *ctx, const uint8_t *blocks, uint32_t n, const uint8_t last[TFM_AES_BLOCK_SIZE],
                         uint8_t out[TFM_AES_BLOCK_SIZE]);
 

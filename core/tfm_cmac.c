@@ -42,7 +42,8 @@ void tfm_cmac(const tfm_cmac_t *ctx, const uint8_t *msg, uint32_t len, uint8_t m
     const uint32_t n = (len == 0u) ? 1u : ((len + TFM_AES_BLOCK_SIZE - 1u) / TFM_AES_BLOCK_SIZE);
     const uint32_t last_len = len - ((n - 1u) * TFM_AES_BLOCK_SIZE);
     const uint8_t *k = (last_len == TFM_AES_BLOCK_SIZE) ? ctx->k1 : ctx->k2;
-    uint8_t x[TFM_AES_BLOCK_SIZE];
+    /* the last block is built in mac[] (the caller's buffer, no block on the
+     * stack); tfm_aes128_cbc_mac reads it before writing the MAC over it */
     for (uint32_t i = 0u; i < TFM_AES_BLOCK_SIZE; i++) {
         uint32_t m;
         if (i < last_len) {
@@ -50,9 +51,9 @@ void tfm_cmac(const tfm_cmac_t *ctx, const uint8_t *msg, uint32_t len, uint8_t m
         } else {
             m = (i == last_len) ? (uint32_t)0x80u : (uint32_t)0u; /* padding 10*, when incomplete */
         }
-        x[i] = (uint8_t)(m ^ (uint32_t)k[i]);
+        mac[i] = (uint8_t)(m ^ (uint32_t)k[i]);
     }
-    tfm_aes128_cbc_mac(&ctx->aes, msg, n - 1u, x, mac);
+    tfm_aes128_cbc_mac(&ctx->aes, msg, n - 1u, mac, mac);
 }
 
 uint32_t tfm_cmac_verify(const tfm_cmac_t *ctx, const uint8_t *msg, uint32_t len,

@@ -35,7 +35,8 @@ typedef struct {
 /** Key schedule and subkeys of a 16-byte key. */
 void tfm_cmac_init(tfm_cmac_t *ctx, const uint8_t key[TFM_AES128_KEY_SIZE]);
 
-/** mac = AES-CMAC(K, msg[0..len)); len may be 0. */
+/** mac = AES-CMAC(K, msg[0..len)); len may be 0; mac must not overlap msg (the
+ *  last block is built in mac: no block buffer on the stack). */
 void tfm_cmac(const tfm_cmac_t *ctx, const uint8_t *msg, uint32_t len, uint8_t mac[TFM_CMAC_SIZE]);
 
 /** 1 if the first mac_len (1..16) bytes of AES-CMAC(K, msg) equal mac[0..mac_len),
