@@ -217,13 +217,13 @@ uint32_t tfm_cal_check_step(tfm_cal_check_t *c)
             c->stage = STAGE_RANGE;
         }
     } else if (c->stage == (uint32_t)STAGE_RANGE) {
-        tfm_blob_table_t t;
-        if (tfm_blob_table_at(&c->blob, c->table, &t) != 0) {
+        const tfm_blob_table_t *t = &c->table_info; /* in the state, not on the stack */
+        if (tfm_blob_table_at(&c->blob, c->table, &c->table_info) != 0) {
             finish(c, TFM_CAL_OK); /* every table checked */
         } else if (tfm_blob_check_table_range_part(&c->blob, c->table, c->elem, TFM_CAL_RANGE_SLICE, &c->policy.limits,
                                                    &c->result.range) != 0) {
             finish(c, TFM_CAL_RANGE);
-        } else if ((t.length[0] * t.length[1] * t.length[2]) <= (c->elem + TFM_CAL_RANGE_SLICE)) {
+        } else if ((t->length[0] * t->length[1] * t->length[2]) <= (c->elem + TFM_CAL_RANGE_SLICE)) {
             c->table++; /* this table done */
             c->elem = 0u;
         } else {

@@ -97,7 +97,7 @@ typedef struct {
     uint32_t blob_size;              /**< bytes of the blob proper */
 } tfm_cal_result_t;
 
-/** Check state (caller-owned, about 1.4 KiB). Fields are private. */
+/** Check state (caller-owned, about 2.6 KiB with the verifier's scratch). Fields are private. */
 typedef struct {
     tfm_ed25519_verify_t ed;
     tfm_cal_policy_t policy;
@@ -112,6 +112,7 @@ typedef struct {
     uint32_t steps;
     uint32_t table;
     uint32_t elem;
+    tfm_blob_table_t table_info; /* scratch: the table being range-checked */
 } tfm_cal_check_t;
 
 /** Begin checking size bytes at buf (kept until the check is done) under policy. */

@@ -344,29 +344,26 @@ static uint32_t bytes_equal(const uint8_t *a, const uint8_t *b, uint32_t n)
     return (uint32_t)(d == 0u);
 }
 
-static uint32_t fe_equal(const tfm_fe25519_t *f, const tfm_fe25519_t *g)
+/* the comparisons encode into the verifier's scratch v->enc (not the stack) */
+static uint32_t fe_equal(tfm_ed25519_verify_t *v, const tfm_fe25519_t *f, const tfm_fe25519_t *g)
 {
-    uint8_t a[32];
-    uint8_t b[32];
-    fe_tobytes(a, f);
-    fe_tobytes(b, g);
-    return bytes_equal(a, b, 32u);
+    fe_tobytes(v->enc[0], f);
+    fe_tobytes(v->enc[1], g);
+    return bytes_equal(v->enc[0], v->enc[1], 32u);
 }
 
-static uint32_t fe_isnegative(const tfm_fe25519_t *f)
+static uint32_t fe_isnegative(tfm_ed25519_verify_t *v, const tfm_fe25519_t *f)
 {
-    uint8_t s[32];
-    fe_tobytes(s, f);
-    return (uint32_t)s[0] & 1u;
+    fe_tobytes(v->enc[1], f);
+    return (uint32_t)v->enc[1][0] & 1u;
 }
 
-static uint32_t fe_iszero(const tfm_fe25519_t *f)
+static uint32_t fe_iszero(tfm_ed25519_verify_t *v, const tfm_fe25519_t *f)
 {
-    uint8_t s[32];
     uint32_t d = 0u;
-    fe_tobytes(s, f);
+    fe_tobytes(v->enc[1], f);
     for (uint32_t i = 0u; i < 32u; i++) {
-        d |= (uint32_t)s[i];
+        d |= (uint32_t)v->enc[1][i];
     }
     return (uint32_t)(d == 0u);
 }
@@ -381,65 +378,67 @@ static void ge_identity(tfm_ge25519_t *p)
     fe_set_small(&p->t, 0);
 }
 
-/* RFC 8032 sec. 5.1.4, addition (complete: also for p = q and the identity) */
-static void ge_add(tfm_ge25519_t *r, const tfm_ge25519_t *p, const tfm_ge25519_t *q)
+/* RFC 8032 sec. 5.1.4, addition (complete: also for p = q and the identity);
+ * the temporaries A..H, t, 2d in the verifier's scratch w (r may be p) */
+static void ge_add(tfm_fe25519_t w[TFM_ED25519_SCRATCH_FE], tfm_ge25519_t *r, const tfm_ge25519_t *p,
+                   const tfm_ge25519_t *q)
 {
-    tfm_fe25519_t a;
-    tfm_fe25519_t b;
-    tfm_fe25519_t c;
-    tfm_fe25519_t d;
-    tfm_fe25519_t e;
-    tfm_fe25519_t f;
-    tfm_fe25519_t g;
-    tfm_fe25519_t h;
-    tfm_fe25519_t t;
-    tfm_fe25519_t d2;
-    fe_sub(&a, &p->y, &p->x);
-    fe_sub(&t, &q->y, &q->x);
-    fe_mul(&a, &a, &t);
-    fe_add(&b, &p->y, &p->x);
-    fe_add(&t, &q->y, &q->x);
-    fe_mul(&b, &b, &t);
-    fe_frombytes(&d2, k_d2);
-    fe_mul(&c, &p->t, &d2);
-    fe_mul(&c, &c, &q->t);
-    fe_mul(&d, &p->z, &q->z);
-    fe_add(&d, &d, &d);
-    fe_sub(&e, &b, &a);
-    fe_sub(&f, &d, &c);
-    fe_add(&g, &d, &c);
-    fe_add(&h, &b, &a);
-    fe_mul(&r->x, &e, &f);
-    fe_mul(&r->y, &g, &h);
-    fe_mul(&r->t, &e, &h);
-    fe_mul(&r->z, &f, &g);
+    tfm_fe25519_t *a = &w[0];
+    tfm_fe25519_t *b = &w[1];
+    tfm_fe25519_t *c = &w[2];
+    tfm_fe25519_t *d = &w[3];
+    tfm_fe25519_t *e = &w[4];
+    tfm_fe25519_t *f = &w[5];
+    tfm_fe25519_t *g = &w[6];
+    tfm_fe25519_t *h = &w[7];
+    tfm_fe25519_t *t = &w[8];
+    tfm_fe25519_t *d2 = &w[9];
+    fe_sub(a, &p->y, &p->x);
+    fe_sub(t, &q->y, &q->x);
+    fe_mul(a, a, t);
+    fe_add(b, &p->y, &p->x);
+    fe_add(t, &q->y, &q->x);
+    fe_mul(b, b, t);
+    fe_frombytes(d2, k_d2);
+    fe_mul(c, &p->t, d2);
+    fe_mul(c, c, &q->t);
+    fe_mul(d, &p->z, &q->z);
+    fe_add(d, d, d);
+    fe_sub(e, b, a);
+    fe_sub(f, d, c);
+    fe_add(g, d, c);
+    fe_add(h, b, a);
+    fe_mul(&r->x, e, f);
+    fe_mul(&r->y, g, h);
+    fe_mul(&r->t, e, h);
+    fe_mul(&r->z, f, g);
 }
 
-/* RFC 8032 sec. 5.1.4, doubling */
-static void ge_dbl(tfm_ge25519_t *r, const tfm_ge25519_t *p)
+/* RFC 8032 sec. 5.1.4, doubling; temporaries in w (r may be p) */
+static void ge_dbl(tfm_fe25519_t w[TFM_ED25519_SCRATCH_FE], tfm_ge25519_t *r, const tfm_ge25519_t *p)
 {
-    tfm_fe25519_t a;
-    tfm_fe25519_t b;
-    tfm_fe25519_t c;
-    tfm_fe25519_t e;
-    tfm_fe25519_t f;
-    tfm_fe25519_t g;
-    tfm_fe25519_t h;
-    tfm_fe25519_t t;
-    fe_sq(&a, &p->x);
-    fe_sq(&b, &p->y);
-    fe_sq(&c, &p->z);
-    fe_add(&c, &c, &c);
-    fe_add(&h, &a, &b);
-    fe_add(&t, &p->x, &p->y);
-    fe_sq(&t, &t);
-    fe_sub(&e, &h, &t);
-    fe_sub(&g, &a, &b);
-    fe_add(&f, &c, &g);
-    fe_mul(&r->x, &e, &f);
-    fe_mul(&r->y, &g, &h);
-    fe_mul(&r->t, &e, &h);
-    fe_mul(&r->z, &f, &g);
+    tfm_fe25519_t *a = &w[0];
+    tfm_fe25519_t *b = &w[1];
+    tfm_fe25519_t *c = &w[2];
+    tfm_fe25519_t *e = &w[3];
+    tfm_fe25519_t *f = &w[4];
+    tfm_fe25519_t *g = &w[5];
+    tfm_fe25519_t *h = &w[6];
+    tfm_fe25519_t *t = &w[7];
+    fe_sq(a, &p->x);
+    fe_sq(b, &p->y);
+    fe_sq(c, &p->z);
+    fe_add(c, c, c);
+    fe_add(h, a, b);
+    fe_add(t, &p->x, &p->y);
+    fe_sq(t, t);
+    fe_sub(e, h, t);
+    fe_sub(g, a, b);
+    fe_add(f, c, g);
+    fe_mul(&r->x, e, f);
+    fe_mul(&r->y, g, h);
+    fe_mul(&r->t, e, h);
+    fe_mul(&r->z, f, g);
 }
 
 static void ge_neg(tfm_ge25519_t *r, const tfm_ge25519_t *p)
@@ -456,28 +455,28 @@ static void ge_neg(tfm_ge25519_t *r, const tfm_ge25519_t *p)
  * v = d y^2 + 1; acc = 1, base = u v^7. */
 static uint32_t decode_start(tfm_ed25519_verify_t *v)
 {
-    tfm_fe25519_t d;
-    tfm_fe25519_t one;
-    tfm_fe25519_t t;
-    uint8_t ycheck[32];
-    uint8_t ymasked[32];
+    tfm_fe25519_t *d = &v->w[0];
+    tfm_fe25519_t *one = &v->w[1];
+    tfm_fe25519_t *t = &v->w[2];
+    uint8_t *ycheck = v->enc[0];
+    uint8_t *ymasked = v->enc[1];
     for (uint32_t i = 0u; i < 32u; i++) {
         ymasked[i] = v->pub[i];
     }
     ymasked[31] = (uint8_t)(ymasked[31] & 0x7Fu);
     fe_frombytes(&v->ay, v->pub);
     fe_tobytes(ycheck, &v->ay);
-    fe_set_small(&one, 1);
-    fe_frombytes(&d, k_d);
+    fe_set_small(one, 1);
+    fe_frombytes(d, k_d);
     fe_sq(&v->u, &v->ay);
-    fe_mul(&v->vv, &v->u, &d);
-    fe_sub(&v->u, &v->u, &one);    /* u = y^2 - 1 */
-    fe_add(&v->vv, &v->vv, &one);  /* v = d y^2 + 1 */
+    fe_mul(&v->vv, &v->u, d);
+    fe_sub(&v->u, &v->u, one);     /* u = y^2 - 1 */
+    fe_add(&v->vv, &v->vv, one);   /* v = d y^2 + 1 */
     fe_sq(&v->v3, &v->vv);
     fe_mul(&v->v3, &v->v3, &v->vv); /* v^3 */
-    fe_sq(&t, &v->v3);
-    fe_mul(&t, &t, &v->vv);
-    fe_mul(&v->base, &t, &v->u);    /* u v^7 */
+    fe_sq(t, &v->v3);
+    fe_mul(t, t, &v->vv);
+    fe_mul(&v->base, t, &v->u);     /* u v^7 */
     fe_set_small(&v->acc, 1);
     v->pow_bit = 252u;
     return bytes_equal(ycheck, ymasked, 32u);
@@ -486,32 +485,32 @@ static uint32_t decode_start(tfm_ed25519_verify_t *v)
 /* finish: x, the square check, the sign; the point into *p. 1 if it is one. */
 static uint32_t decode_finish(tfm_ed25519_verify_t *v, tfm_ge25519_t *p)
 {
-    tfm_fe25519_t x;
-    tfm_fe25519_t vx2;
-    tfm_fe25519_t negu;
+    tfm_fe25519_t *x = &v->w[0];
+    tfm_fe25519_t *vx2 = &v->w[1];
+    tfm_fe25519_t *negu = &v->w[2];
     uint32_t ok = 1u;
     const uint32_t sign = (uint32_t)v->pub[31] >> 7;
-    fe_mul(&x, &v->acc, &v->v3);
-    fe_mul(&x, &x, &v->u);          /* x = u v^3 (u v^7)^((p-5)/8) */
-    fe_sq(&vx2, &x);
-    fe_mul(&vx2, &vx2, &v->vv);
-    fe_neg(&negu, &v->u);
-    if (fe_equal(&vx2, &v->u) == 0u) {
-        if (fe_equal(&vx2, &negu) != 0u) {
-            tfm_fe25519_t i;
-            fe_frombytes(&i, k_sqrtm1);
-            fe_mul(&x, &x, &i);
+    fe_mul(x, &v->acc, &v->v3);
+    fe_mul(x, x, &v->u);            /* x = u v^3 (u v^7)^((p-5)/8) */
+    fe_sq(vx2, x);
+    fe_mul(vx2, vx2, &v->vv);
+    fe_neg(negu, &v->u);
+    if (fe_equal(v, vx2, &v->u) == 0u) {
+        if (fe_equal(v, vx2, negu) != 0u) {
+            tfm_fe25519_t *i = &v->w[3];
+            fe_frombytes(i, k_sqrtm1);
+            fe_mul(x, x, i);
         } else {
             ok = 0u; /* not a square: no point */
         }
     }
-    if ((fe_iszero(&x) != 0u) && (sign != 0u)) {
+    if ((fe_iszero(v, x) != 0u) && (sign != 0u)) {
         ok = 0u;
     }
-    if (fe_isnegative(&x) != sign) {
-        fe_neg(&x, &x);
+    if (fe_isnegative(v, x) != sign) {
+        fe_neg(x, x);
     }
-    p->x = x;
+    p->x = *x;
     p->y = v->ay;
     fe_set_small(&p->z, 1);
     fe_mul(&p->t, &p->x, &p->y);
@@ -519,14 +518,14 @@ static uint32_t decode_finish(tfm_ed25519_verify_t *v, tfm_ge25519_t *p)
 }
 
 /* the encoding of P = (X : Y : Z) once acc = 1 / Z */
-static void encode_finish(uint8_t s[32], const tfm_ge25519_t *p, const tfm_fe25519_t *zi)
+static void encode_finish(tfm_ed25519_verify_t *v, uint8_t s[32])
 {
-    tfm_fe25519_t x;
-    tfm_fe25519_t y;
-    fe_mul(&x, &p->x, zi);
-    fe_mul(&y, &p->y, zi);
-    fe_tobytes(s, &y);
-    s[31] = (uint8_t)((uint32_t)s[31] | (fe_isnegative(&x) << 7));
+    tfm_fe25519_t *x = &v->w[0];
+    tfm_fe25519_t *y = &v->w[1];
+    fe_mul(x, &v->p.x, &v->acc);
+    fe_mul(y, &v->p.y, &v->acc);
+    fe_tobytes(s, y);
+    s[31] = (uint8_t)((uint32_t)s[31] | (fe_isnegative(v, x) << 7));
 }
 
 /* ---- scalars modulo L ---------------------------------------------------------------- */
@@ -612,13 +611,11 @@ static uint32_t scalar_bit(const uint8_t s[32], uint32_t i)
 /* the hash (k = SHA-512(R || A || M) mod L) and the start of A's decoding */
 static void step_hash(tfm_ed25519_verify_t *v)
 {
-    uint8_t h[TFM_SHA512_SIZE];
-    int64_t x[64];
-    tfm_sha512_final(&v->sha, h);
+    tfm_sha512_final(&v->sha, v->hash);
     for (uint32_t i = 0u; i < 64u; i++) {
-        x[i] = (int64_t)h[i];
+        v->wide[i] = (int64_t)v->hash[i];
     }
-    mod_l(v->k, x);
+    mod_l(v->k, v->wide);
     v->a_ok = decode_start(v);
     v->stage = STAGE_DECODE;
 }
@@ -627,15 +624,14 @@ static void step_hash(tfm_ed25519_verify_t *v)
 static tfm_ed25519_result_t step_decoded(tfm_ed25519_verify_t *v)
 {
     tfm_ed25519_result_t res = TFM_ED25519_BUSY;
-    tfm_ge25519_t a;
-    v->a_ok &= decode_finish(v, &a);
+    v->a_ok &= decode_finish(v, &v->table[2]); /* A, negated in place below */
     ge_identity(&v->table[0]);
     fe_frombytes(&v->table[1].x, k_bx);
     fe_frombytes(&v->table[1].y, k_by);
     fe_set_small(&v->table[1].z, 1);
     fe_mul(&v->table[1].t, &v->table[1].x, &v->table[1].y);
-    ge_neg(&v->table[2], &a);
-    ge_add(&v->table[3], &v->table[1], &v->table[2]);
+    ge_neg(&v->table[2], &v->table[2]);
+    ge_add(v->w, &v->table[3], &v->table[1], &v->table[2]);
     ge_identity(&v->p);
     v->bit = 256u;
     if ((v->a_ok & v->s_ok) == 0u) {
@@ -661,8 +657,8 @@ tfm_ed25519_result_t tfm_ed25519_verify_step(tfm_ed25519_verify_t *v)
         for (uint32_t n = 0u; n < TFM_ED25519_LADDER_BITS; n++) {
             const uint32_t i = v->bit - 1u - n;
             const uint32_t idx = scalar_bit(v->s, i) + (2u * scalar_bit(v->k, i));
-            ge_dbl(&v->p, &v->p);
-            ge_add(&v->p, &v->p, &v->table[idx]);
+            ge_dbl(v->w, &v->p, &v->p);
+            ge_add(v->w, &v->p, &v->p, &v->table[idx]);
         }
         v->bit -= TFM_ED25519_LADDER_BITS;
         if (v->bit == 0u) {
@@ -673,10 +669,9 @@ tfm_ed25519_result_t tfm_ed25519_verify_step(tfm_ed25519_verify_t *v)
         }
     } else if (v->stage == (uint32_t)STAGE_ENCODE) {
         if (fe_pow_slice(&v->acc, &v->base, k_exp_inv, &v->pow_bit) != 0u) {
-            uint8_t rcheck[32];
-            encode_finish(rcheck, &v->p, &v->acc); /* [S]B - [k]A */
+            encode_finish(v, v->enc[0]); /* [S]B - [k]A */
             v->stage = STAGE_DONE;
-            res = (bytes_equal(rcheck, v->r, 32u) != 0u) ? TFM_ED25519_VALID : TFM_ED25519_INVALID;
+            res = (bytes_equal(v->enc[0], v->r, 32u) != 0u) ? TFM_ED25519_VALID : TFM_ED25519_INVALID;
         }
     } else {
         res = TFM_ED25519_INVALID; /* stepped past the end */
@@ -688,7 +683,7 @@ tfm_ed25519_result_t tfm_ed25519_verify(const uint8_t pub[TFM_ED25519_PUBLIC_KEY
                                         const uint8_t sig[TFM_ED25519_SIGNATURE_SIZE],
                                         const uint8_t *msg, uint32_t len)
 {
-    tfm_ed25519_verify_t v;
+    static tfm_ed25519_verify_t v; /* not reentrant: boot, host tools and tests (2.5 KiB off the stack) */
     tfm_ed25519_result_t r = TFM_ED25519_BUSY;
     tfm_ed25519_verify_start(&v, pub, sig);
     tfm_ed25519_verify_update(&v, msg, len);

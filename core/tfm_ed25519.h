@@ -66,7 +66,12 @@ typedef struct {
     tfm_fe25519_t t;
 } tfm_ge25519_t;
 
-/** Verifier state (caller-owned, about 1.5 KiB). Fields are private. */
+#define TFM_ED25519_SCRATCH_FE 10u /**< field temporaries of one step (the point addition's) */
+
+/** Verifier state (caller-owned, about 2.5 KiB with its scratch). Fields are
+ *  private. The scratch (w, wide, hash, enc) holds the temporaries of one
+ *  step, so that a step's stack stays within the background task's bound
+ *  (make test-stack); it carries nothing from one step to the next. */
 typedef struct {
     tfm_sha512_t sha;
     tfm_ge25519_t p;
@@ -86,6 +91,10 @@ typedef struct {
     uint32_t bit;    /* compiler would merge them into an FPU store in the m4-hard build) */
     uint32_t pow_bit;
     uint32_t a_ok;
+    tfm_fe25519_t w[TFM_ED25519_SCRATCH_FE]; /* scratch: the group law's and the decoding's temporaries */
+    int64_t wide[64];                        /* scratch: the 512-bit hash, one byte per element, reduced mod L */
+    uint8_t hash[TFM_SHA512_SIZE];           /* scratch: SHA-512(R || A || M) */
+    uint8_t enc[2][32];                      /* scratch: encodings compared */
 } tfm_ed25519_verify_t;
 
 void tfm_ed25519_verify_start(tfm_ed25519_verify_t *v, const uint8_t pub[TFM_ED25519_PUBLIC_KEY_SIZE],
@@ -95,7 +104,8 @@ void tfm_ed25519_verify_update(tfm_ed25519_verify_t *v, const uint8_t *msg, uint
 /** One bounded slice of the remaining work. */
 tfm_ed25519_result_t tfm_ed25519_verify_step(tfm_ed25519_verify_t *v);
 
-/** One call: start, update(msg, len), all steps. */
+/** One call: start, update(msg, len), all steps, on a static state (not
+ *  reentrant: boot, host tools and tests). */
 tfm_ed25519_result_t tfm_ed25519_verify(const uint8_t pub[TFM_ED25519_PUBLIC_KEY_SIZE],
                                         const uint8_t sig[TFM_ED25519_SIGNATURE_SIZE],
                                         const uint8_t *msg, uint32_t len);
