@@ -530,7 +530,7 @@ check: deps-check deps-target
 # M4 firmware vector ELF, bound 512 bytes; recursion or an unresolved indirect call
 # fails (--self-test first proves it on tests/stack/stack_selftest.c). STACK_WAIVE
 # lists roots measured over the bound (open items, README): they pass up to the
-# written figure, never above it (none now). Then the estimator's goal (issue 4):
+# written figure, never above it. Then the estimator's goal (issue 4):
 # tfm_est_step <= 256 bytes over every path, i.e. in every configuration (each
 # model, velocity source, relaxation on or off). Then the whole M4 cycle, the
 # cycle runner (firmware/tfm_runner.h) with the vector program's bus (the
@@ -551,20 +551,23 @@ test-reliability: test-stack test-coverage
 STACK_ELF   := $(BUILD)/m4-soft/tests/target/vec_firmware.elf
 STACK_BOUND := 512
 STACK_BOUND_EST := 256
-# tfm_runner_cycle: the SecOC receive path (tfm_app_receive -> tfm_can_secoc_receive
-# -> tfm_cmac -> the bitsliced AES: 352 bytes of it) makes the M4 cycle 632 bytes,
-# 120 over the bound (open item, README Known limits: verify the MAC in a shallower
-# place, e.g. from tfm_app_cycle, or shrink the AES bit-plane frames)
-# tfm_xcp_background: the signed-calibration check of a page switch
-# (tfm_cal_check_step -> tfm_ed25519_verify_step -> step_hash: mod_l's int64
-# x[64], 512 bytes, and the verifier's inlined point temporaries) is 1864 bytes,
-# 1096 over its 768 (open item: scratch in the caller-owned verifier state,
-# the stages out of line)
-STACK_WAIVE := tfm_runner_cycle=632 tfm_xcp_background=1864
+# STACK_WAIVE: roots measured over their bound (open items, README Known limits).
+# The SecOC receive path (tfm_app_receive -> tfm_can_secoc_receive -> tfm_cmac ->
+# the bitsliced AES) and the signed-calibration check (tfm_cal_check_step ->
+# tfm_ed25519_verify_step / SHA-512) keep their scratch in caller-owned state
+# (tfm_can_secoc_t, tfm_ed25519_verify_t, tfm_sha512_t, tfm_cal_check_t): within
+# their bounds, no waiver (the signature check alone: STACK_XCP_SIG below).
+# tfm_xcp_background: the vehicle-state estimators' slice of a page switch
+# (tfm_app_background -> tfm_vse_init -> tfm_vse_mu_parse: three table records,
+# 528 bytes of its own) is 844 bytes, 76 over its 768 (open item of core/tfm_vse_mu.c)
+STACK_WAIVE := tfm_xcp_background=844
 # the XCP page switch's background work (tfm_xcp_background: tfm_est_calibrate
 # builds the new table set on the stack), after the cycle, outside its bound
 STACK_XCP_ELF := $(BUILD)/m4-soft/tests/target/vec_xcp.elf
 STACK_BOUND_XCP_BG := 768
+# the same root without the estimators' slice (the only waived path): the page
+# check (signature, hash, ranges) and tfm_est_calibrate within 768 B, no waiver
+STACK_XCP_SIG := --not-called tfm_app_background
 test-stack: deps-target $(STACK_ELF) $(STACK_XCP_ELF) $(M4_LIBS)
 	@scripts/stack_bound.py --self-test
 	@scripts/stack_bound.py --elf $(STACK_ELF) --bound $(STACK_BOUND) \
@@ -580,6 +583,9 @@ test-stack: deps-target $(STACK_ELF) $(STACK_XCP_ELF) $(M4_LIBS)
 	@scripts/stack_bound.py --elf $(STACK_XCP_ELF) --bound $(STACK_BOUND_XCP_BG) \
 	    $(foreach d,$(M4_LIB_DIRS),--su-dir $(BUILD)/m4-soft/$(d)) --root tfm_xcp_background \
 	    $(addprefix --waive ,$(STACK_WAIVE)) --json $(BUILD)/stack/stack_xcp_background.json
+	@scripts/stack_bound.py --elf $(STACK_XCP_ELF) --bound $(STACK_BOUND_XCP_BG) \
+	    $(foreach d,$(M4_LIB_DIRS),--su-dir $(BUILD)/m4-soft/$(d)) --root tfm_xcp_background \
+	    $(STACK_XCP_SIG) --json $(BUILD)/stack/stack_xcp_signature.json
 
 COV_CFLAGS := $(WARN) -O0 -g --coverage $(DEPFLAGS) $(INCLUDES) \
               -D_POSIX_C_SOURCE=200809L -DTFM_TEST_SANITIZED=1

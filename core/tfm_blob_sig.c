@@ -43,14 +43,21 @@ static uint32_t rd32(const uint8_t *p)
     return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
+/* the key id in the given hash state and digest buffer */
+static uint32_t key_id_in(tfm_sha512_t *s, uint8_t h[TFM_SHA512_SIZE],
+                          const uint8_t public_key[TFM_ED25519_PUBLIC_KEY_SIZE])
+{
+    tfm_sha512_init(s);
+    tfm_sha512_update(s, public_key, TFM_ED25519_PUBLIC_KEY_SIZE);
+    tfm_sha512_final(s, h);
+    return rd32(h);
+}
+
 uint32_t tfm_blob_sig_key_id(const uint8_t public_key[TFM_ED25519_PUBLIC_KEY_SIZE])
 {
     tfm_sha512_t s;
     uint8_t h[TFM_SHA512_SIZE];
-    tfm_sha512_init(&s);
-    tfm_sha512_update(&s, public_key, TFM_ED25519_PUBLIC_KEY_SIZE);
-    tfm_sha512_final(&s, h);
-    return rd32(h);
+    return key_id_in(&s, h, public_key);
 }
 
 uint32_t tfm_blob_sig_blob_size(const uint8_t *buf, uint32_t size)
@@ -119,7 +126,10 @@ static void parse(tfm_cal_check_t *c)
         c->result.is_signed = 1u;
         c->result.blob_size = total;
         c->result.cal_version = rd32(&t[S_CAL_VERSION]);
-        if (rd32(&t[S_KEY_ID]) != tfm_blob_sig_key_id(c->policy.public_key)) {
+        /* the key id hashed in the verifier's hash state and digest scratch
+         * (idle until tfm_ed25519_verify_start, which sets both up afresh):
+         * no 464-byte hash state on the background task's stack */
+        if (rd32(&t[S_KEY_ID]) != key_id_in(&c->ed.sha, c->ed.hash, c->policy.public_key)) {
             finish(c, TFM_CAL_WRONG_KEY);
         } else {
             tfm_ed25519_verify_start(&c->ed, c->policy.public_key, &t[TFM_BLOB_SIG_OFFSET]);

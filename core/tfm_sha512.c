@@ -47,12 +47,15 @@ static uint64_t load_be64(const uint8_t *p)
     return v;
 }
 
-static void compress(uint64_t h[8], const uint8_t block[TFM_SHA512_BLOCK])
+/* one block of s->buf into s->h; the message schedule and the working
+ * variables are the state's scratch (s->w, s->v), not the stack */
+static void compress(tfm_sha512_t *s)
 {
-    uint64_t w[16];
-    uint64_t v[8];
+    uint64_t *w = s->w;
+    uint64_t *v = s->v;
+    uint64_t *h = s->h;
     for (uint32_t i = 0u; i < 16u; i++) {
-        w[i] = load_be64(&block[8u * i]);
+        w[i] = load_be64(&s->buf[8u * i]);
     }
     for (uint32_t i = 0u; i < 8u; i++) {
         v[i] = h[i];
@@ -104,7 +107,7 @@ void tfm_sha512_update(tfm_sha512_t *s, const uint8_t *data, uint32_t len)
         s->buf[s->fill] = data[i];
         s->fill++;
         if (s->fill == TFM_SHA512_BLOCK) {
-            compress(s->h, s->buf);
+            compress(s);
             s->fill = 0u;
         }
     }
@@ -122,7 +125,7 @@ void tfm_sha512_final(tfm_sha512_t *s, uint8_t out[TFM_SHA512_SIZE])
             s->buf[s->fill] = 0u;
             s->fill++;
         }
-        compress(s->h, s->buf);
+        compress(s);
         s->fill = 0u;
     }
     while (s->fill < (TFM_SHA512_BLOCK - 8u)) {
@@ -133,7 +136,7 @@ void tfm_sha512_final(tfm_sha512_t *s, uint8_t out[TFM_SHA512_SIZE])
         const uint32_t sh = 56u - (8u * i);
         s->buf[(TFM_SHA512_BLOCK - 8u) + i] = (uint8_t)(bits >> sh);
     }
-    compress(s->h, s->buf);
+    compress(s);
     for (uint32_t i = 0u; i < TFM_SHA512_SIZE; i++) {
         out[i] = (uint8_t)(s->h[i / 8u] >> (56u - (8u * (i % 8u))));
     }

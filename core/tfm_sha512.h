@@ -21,11 +21,16 @@ extern "C" {
 #define TFM_SHA512_SIZE 64u
 #define TFM_SHA512_BLOCK 128u
 
+/** Hash state (caller-owned, 400 bytes): the chaining value, the block
+ *  buffer, and the compression's scratch (message schedule ring, working
+ *  variables: in the state so that a compression needs little stack). */
 typedef struct {
     uint64_t h[8];
     uint8_t buf[TFM_SHA512_BLOCK];
     uint32_t fill;   /**< bytes in buf */
     uint32_t total;  /**< message bytes so far */
+    uint64_t w[16];  /**< scratch: W_t, a ring of 16 (FIPS 180-4 sec. 6.4.2) */
+    uint64_t v[8];   /**< scratch: the working variables a..h */
 } tfm_sha512_t;
 
 void tfm_sha512_init(tfm_sha512_t *s);
