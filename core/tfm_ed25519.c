@@ -379,66 +379,47 @@ static void ge_identity(tfm_ge25519_t *p)
 }
 
 /* RFC 8032 sec. 5.1.4, addition (complete: also for p = q and the identity);
- * the temporaries A..H, t, 2d in the verifier's scratch w (r may be p) */
-static void ge_add(tfm_fe25519_t w[TFM_ED25519_SCRATCH_FE], tfm_ge25519_t *r, const tfm_ge25519_t *p,
-                   const tfm_ge25519_t *q)
+ * the temporaries A..H, t, 2d in the verifier's scratch *w (r may be p) */
+static void ge_add(tfm_ed25519_fe_tmp_t *w, tfm_ge25519_t *r, const tfm_ge25519_t *p, const tfm_ge25519_t *q)
 {
-    tfm_fe25519_t *a = &w[0];
-    tfm_fe25519_t *b = &w[1];
-    tfm_fe25519_t *c = &w[2];
-    tfm_fe25519_t *d = &w[3];
-    tfm_fe25519_t *e = &w[4];
-    tfm_fe25519_t *f = &w[5];
-    tfm_fe25519_t *g = &w[6];
-    tfm_fe25519_t *h = &w[7];
-    tfm_fe25519_t *t = &w[8];
-    tfm_fe25519_t *d2 = &w[9];
-    fe_sub(a, &p->y, &p->x);
-    fe_sub(t, &q->y, &q->x);
-    fe_mul(a, a, t);
-    fe_add(b, &p->y, &p->x);
-    fe_add(t, &q->y, &q->x);
-    fe_mul(b, b, t);
-    fe_frombytes(d2, k_d2);
-    fe_mul(c, &p->t, d2);
-    fe_mul(c, c, &q->t);
-    fe_mul(d, &p->z, &q->z);
-    fe_add(d, d, d);
-    fe_sub(e, b, a);
-    fe_sub(f, d, c);
-    fe_add(g, d, c);
-    fe_add(h, b, a);
-    fe_mul(&r->x, e, f);
-    fe_mul(&r->y, g, h);
-    fe_mul(&r->t, e, h);
-    fe_mul(&r->z, f, g);
+    fe_sub(&w->a, &p->y, &p->x);
+    fe_sub(&w->t, &q->y, &q->x);
+    fe_mul(&w->a, &w->a, &w->t);
+    fe_add(&w->b, &p->y, &p->x);
+    fe_add(&w->t, &q->y, &q->x);
+    fe_mul(&w->b, &w->b, &w->t);
+    fe_frombytes(&w->d2, k_d2);
+    fe_mul(&w->c, &p->t, &w->d2);
+    fe_mul(&w->c, &w->c, &q->t);
+    fe_mul(&w->d, &p->z, &q->z);
+    fe_add(&w->d, &w->d, &w->d);
+    fe_sub(&w->e, &w->b, &w->a);
+    fe_sub(&w->f, &w->d, &w->c);
+    fe_add(&w->g, &w->d, &w->c);
+    fe_add(&w->h, &w->b, &w->a);
+    fe_mul(&r->x, &w->e, &w->f);
+    fe_mul(&r->y, &w->g, &w->h);
+    fe_mul(&r->t, &w->e, &w->h);
+    fe_mul(&r->z, &w->f, &w->g);
 }
 
-/* RFC 8032 sec. 5.1.4, doubling; temporaries in w (r may be p) */
-static void ge_dbl(tfm_fe25519_t w[TFM_ED25519_SCRATCH_FE], tfm_ge25519_t *r, const tfm_ge25519_t *p)
+/* RFC 8032 sec. 5.1.4, doubling; temporaries in *w (r may be p) */
+static void ge_dbl(tfm_ed25519_fe_tmp_t *w, tfm_ge25519_t *r, const tfm_ge25519_t *p)
 {
-    tfm_fe25519_t *a = &w[0];
-    tfm_fe25519_t *b = &w[1];
-    tfm_fe25519_t *c = &w[2];
-    tfm_fe25519_t *e = &w[3];
-    tfm_fe25519_t *f = &w[4];
-    tfm_fe25519_t *g = &w[5];
-    tfm_fe25519_t *h = &w[6];
-    tfm_fe25519_t *t = &w[7];
-    fe_sq(a, &p->x);
-    fe_sq(b, &p->y);
-    fe_sq(c, &p->z);
-    fe_add(c, c, c);
-    fe_add(h, a, b);
-    fe_add(t, &p->x, &p->y);
-    fe_sq(t, t);
-    fe_sub(e, h, t);
-    fe_sub(g, a, b);
-    fe_add(f, c, g);
-    fe_mul(&r->x, e, f);
-    fe_mul(&r->y, g, h);
-    fe_mul(&r->t, e, h);
-    fe_mul(&r->z, f, g);
+    fe_sq(&w->a, &p->x);
+    fe_sq(&w->b, &p->y);
+    fe_sq(&w->c, &p->z);
+    fe_add(&w->c, &w->c, &w->c);
+    fe_add(&w->h, &w->a, &w->b);
+    fe_add(&w->t, &p->x, &p->y);
+    fe_sq(&w->t, &w->t);
+    fe_sub(&w->e, &w->h, &w->t);
+    fe_sub(&w->g, &w->a, &w->b);
+    fe_add(&w->f, &w->c, &w->g);
+    fe_mul(&r->x, &w->e, &w->f);
+    fe_mul(&r->y, &w->g, &w->h);
+    fe_mul(&r->t, &w->e, &w->h);
+    fe_mul(&r->z, &w->f, &w->g);
 }
 
 static void ge_neg(tfm_ge25519_t *r, const tfm_ge25519_t *p)
@@ -455,9 +436,9 @@ static void ge_neg(tfm_ge25519_t *r, const tfm_ge25519_t *p)
  * v = d y^2 + 1; acc = 1, base = u v^7. */
 static uint32_t decode_start(tfm_ed25519_verify_t *v)
 {
-    tfm_fe25519_t *d = &v->w[0];
-    tfm_fe25519_t *one = &v->w[1];
-    tfm_fe25519_t *t = &v->w[2];
+    tfm_fe25519_t *d = &v->w.a;
+    tfm_fe25519_t *one = &v->w.b;
+    tfm_fe25519_t *t = &v->w.c;
     uint8_t *ycheck = v->enc[0];
     uint8_t *ymasked = v->enc[1];
     for (uint32_t i = 0u; i < 32u; i++) {
@@ -485,9 +466,9 @@ static uint32_t decode_start(tfm_ed25519_verify_t *v)
 /* finish: x, the square check, the sign; the point into *p. 1 if it is one. */
 static uint32_t decode_finish(tfm_ed25519_verify_t *v, tfm_ge25519_t *p)
 {
-    tfm_fe25519_t *x = &v->w[0];
-    tfm_fe25519_t *vx2 = &v->w[1];
-    tfm_fe25519_t *negu = &v->w[2];
+    tfm_fe25519_t *x = &v->w.a;
+    tfm_fe25519_t *vx2 = &v->w.b;
+    tfm_fe25519_t *negu = &v->w.c;
     uint32_t ok = 1u;
     const uint32_t sign = (uint32_t)v->pub[31] >> 7;
     fe_mul(x, &v->acc, &v->v3);
@@ -497,7 +478,7 @@ static uint32_t decode_finish(tfm_ed25519_verify_t *v, tfm_ge25519_t *p)
     fe_neg(negu, &v->u);
     if (fe_equal(v, vx2, &v->u) == 0u) {
         if (fe_equal(v, vx2, negu) != 0u) {
-            tfm_fe25519_t *i = &v->w[3];
+            tfm_fe25519_t *i = &v->w.d;
             fe_frombytes(i, k_sqrtm1);
             fe_mul(x, x, i);
         } else {
@@ -520,8 +501,8 @@ static uint32_t decode_finish(tfm_ed25519_verify_t *v, tfm_ge25519_t *p)
 /* the encoding of P = (X : Y : Z) once acc = 1 / Z */
 static void encode_finish(tfm_ed25519_verify_t *v, uint8_t s[32])
 {
-    tfm_fe25519_t *x = &v->w[0];
-    tfm_fe25519_t *y = &v->w[1];
+    tfm_fe25519_t *x = &v->w.a;
+    tfm_fe25519_t *y = &v->w.b;
     fe_mul(x, &v->p.x, &v->acc);
     fe_mul(y, &v->p.y, &v->acc);
     fe_tobytes(s, y);
@@ -631,7 +612,7 @@ static tfm_ed25519_result_t step_decoded(tfm_ed25519_verify_t *v)
     fe_set_small(&v->table[1].z, 1);
     fe_mul(&v->table[1].t, &v->table[1].x, &v->table[1].y);
     ge_neg(&v->table[2], &v->table[2]);
-    ge_add(v->w, &v->table[3], &v->table[1], &v->table[2]);
+    ge_add(&v->w, &v->table[3], &v->table[1], &v->table[2]);
     ge_identity(&v->p);
     v->bit = 256u;
     if ((v->a_ok & v->s_ok) == 0u) {
@@ -657,8 +638,8 @@ tfm_ed25519_result_t tfm_ed25519_verify_step(tfm_ed25519_verify_t *v)
         for (uint32_t n = 0u; n < TFM_ED25519_LADDER_BITS; n++) {
             const uint32_t i = v->bit - 1u - n;
             const uint32_t idx = scalar_bit(v->s, i) + (2u * scalar_bit(v->k, i));
-            ge_dbl(v->w, &v->p, &v->p);
-            ge_add(v->w, &v->p, &v->p, &v->table[idx]);
+            ge_dbl(&v->w, &v->p, &v->p);
+            ge_add(&v->w, &v->p, &v->p, &v->table[idx]);
         }
         v->bit -= TFM_ED25519_LADDER_BITS;
         if (v->bit == 0u) {

@@ -66,7 +66,20 @@ typedef struct {
     tfm_fe25519_t t;
 } tfm_ge25519_t;
 
-#define TFM_ED25519_SCRATCH_FE 10u /**< field temporaries of one step (the point addition's) */
+/** Field temporaries of one step (named as in RFC 8032 sec. 5.1.4's point
+ *  addition; the decoding and the encoding reuse them). */
+typedef struct {
+    tfm_fe25519_t a;
+    tfm_fe25519_t b;
+    tfm_fe25519_t c;
+    tfm_fe25519_t d;
+    tfm_fe25519_t e;
+    tfm_fe25519_t f;
+    tfm_fe25519_t g;
+    tfm_fe25519_t h;
+    tfm_fe25519_t t;
+    tfm_fe25519_t d2;
+} tfm_ed25519_fe_tmp_t;
 
 /** Verifier state (caller-owned, about 2.5 KiB with its scratch). Fields are
  *  private. The scratch (w, wide, hash, enc) holds the temporaries of one
@@ -91,7 +104,7 @@ typedef struct {
     uint32_t bit;    /* compiler would merge them into an FPU store in the m4-hard build) */
     uint32_t pow_bit;
     uint32_t a_ok;
-    tfm_fe25519_t w[TFM_ED25519_SCRATCH_FE]; /* scratch: the group law's and the decoding's temporaries */
+    tfm_ed25519_fe_tmp_t w;                  /* scratch: the group law's and the decoding's temporaries */
     int64_t wide[64];                        /* scratch: the 512-bit hash, one byte per element, reduced mod L */
     uint8_t hash[TFM_SHA512_SIZE];           /* scratch: SHA-512(R || A || M) */
     uint8_t enc[2][32];                      /* scratch: encodings compared */
