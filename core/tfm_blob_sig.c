@@ -281,7 +281,7 @@ tfm_cal_status_t tfm_cal_check(const uint8_t *buf, uint32_t size, const tfm_cal_
 tfm_cal_status_t tfm_cal_check_detached(const uint8_t *buf, uint32_t size, const uint8_t *trailer,
                                         const tfm_cal_policy_t *policy, tfm_blob_t *blob, tfm_cal_result_t *result)
 {
-    static tfm_cal_check_t c; /* not reentrant: boot, host tools and tests (1.4 KiB off the stack) */
+    static tfm_cal_check_t c; /* not reentrant: boot, host tools and tests (2.8 KiB off the stack) */
     const uint32_t max_steps = tfm_cal_check_max_steps(size);
     uint32_t done = 0u;
     tfm_cal_check_start_detached(&c, buf, size, trailer, policy);

@@ -97,7 +97,7 @@ typedef struct {
     uint32_t blob_size;              /**< bytes of the blob proper */
 } tfm_cal_result_t;
 
-/** Check state (caller-owned, about 2.6 KiB with the verifier's scratch). Fields are private. */
+/** Check state (caller-owned, about 2.8 KiB with the verifier's scratch). Fields are private. */
 typedef struct {
     tfm_ed25519_verify_t ed;
     tfm_cal_policy_t policy;

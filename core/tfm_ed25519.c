@@ -664,7 +664,7 @@ tfm_ed25519_result_t tfm_ed25519_verify(const uint8_t pub[TFM_ED25519_PUBLIC_KEY
                                         const uint8_t sig[TFM_ED25519_SIGNATURE_SIZE],
                                         const uint8_t *msg, uint32_t len)
 {
-    static tfm_ed25519_verify_t v; /* not reentrant: boot, host tools and tests (2.5 KiB off the stack) */
+    static tfm_ed25519_verify_t v; /* not reentrant: boot, host tools and tests (2.6 KiB off the stack) */
     tfm_ed25519_result_t r = TFM_ED25519_BUSY;
     tfm_ed25519_verify_start(&v, pub, sig);
     tfm_ed25519_verify_update(&v, msg, len);

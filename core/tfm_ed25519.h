@@ -81,7 +81,7 @@ typedef struct {
     tfm_fe25519_t d2;
 } tfm_ed25519_fe_tmp_t;
 
-/** Verifier state (caller-owned, about 2.5 KiB with its scratch). Fields are
+/** Verifier state (caller-owned, about 2.6 KiB with its scratch). Fields are
  *  private. The scratch (w, wide, hash, enc) holds the temporaries of one
  *  step, so that a step's stack stays within the background task's bound
  *  (make test-stack); it carries nothing from one step to the next. */

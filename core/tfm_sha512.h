@@ -21,7 +21,7 @@ extern "C" {
 #define TFM_SHA512_SIZE 64u
 #define TFM_SHA512_BLOCK 128u
 
-/** Hash state (caller-owned, 400 bytes): the chaining value, the block
+/** Hash state (caller-owned, 392 bytes): the chaining value, the block
  *  buffer, and the compression's scratch (message schedule ring, working
  *  variables: in the state so that a compression needs little stack). */
 typedef struct {
