@@ -144,11 +144,11 @@ tfm_est_status_t tfm_est_calibrate(tfm_est_t *est, const tfm_blob_t *blob,
         if (est->pending != 0u) {
             st = TFM_EST_ERR_BUSY;
         } else {
-            tfm_est_tables_t tmp;
-            st = tfm_est_parse_tables(&tmp, blob, &est->cfg, detail);
+            /* parsed in place into the standby set, which no step reads while
+             * nothing is pending (a refused blob leaves it unused); complete
+             * before the flag. No table set on the stack (the background's bound). */
+            st = tfm_est_parse_tables(&est->set[(est->active ^ 1u) & 1u], blob, &est->cfg, detail);
             if (st == TFM_EST_OK) {
-                uint32_t standby = est->active ^ 1u;
-                est->set[standby] = tmp;   /* complete before the flag */
                 est->pending = 1u;
             }
         }
