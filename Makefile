@@ -44,7 +44,7 @@ SAN_CFLAGS  := $(WARN) -O1 -g -fno-omit-frame-pointer \
                -fsanitize=address,undefined -fno-sanitize-recover=all \
                $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L -DTFM_TEST_SANITIZED=1
 HOST_LDLIBS := -lcrypto -lm
-TEST_LDLIBS := -lcmocka -lcrypto -lm
+TEST_LDLIBS := -lcmocka -lcrypto -lsodium -lm
 
 M4_ARCH     := -mcpu=cortex-m4 -mthumb
 M4_SOFT_ABI := -mfloat-abi=soft

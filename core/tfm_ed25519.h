@@ -15,8 +15,10 @@
  * requirement applies; the work per slice is nevertheless fixed.
  *
  * Checks: S < L (no malleable signature), A a valid, canonically encoded
- * point, R compared byte for byte with the encoding of [S]B - [k]A
- * (cofactorless, as ref10 / TweetNaCl / OpenSSL).
+ * point, neither A nor R one of the eight points of small order (as
+ * libsodium: a small-order key accepts forgeries), R compared byte for byte
+ * with the encoding of [S]B - [k]A (cofactorless, as ref10 / TweetNaCl /
+ * OpenSSL).
  *
  * Use: tfm_ed25519_verify_start(pub, sig); tfm_ed25519_verify_update(msg
  * slices) any number of times; then tfm_ed25519_verify_step() until it stops
@@ -50,7 +52,7 @@ extern "C" {
 typedef enum {
     TFM_ED25519_BUSY = 0,    /**< more steps to do */
     TFM_ED25519_VALID = 1,   /**< the signature is valid */
-    TFM_ED25519_INVALID = 2  /**< invalid signature, S >= L, or A not a point */
+    TFM_ED25519_INVALID = 2  /**< invalid signature, S >= L, A not a point, A or R of small order */
 } tfm_ed25519_result_t;
 
 /** Field element: ten signed limbs, radix 2^25.5. */

@@ -8,7 +8,7 @@ set -eu
 pkgs_for() {
     case "$1" in
         build)  echo "gcc make libc6-dev libssl-dev openssl" ;;
-        test)   echo "gcc make libc6-dev libcmocka-dev pkg-config libssl-dev openssl" ;;
+        test)   echo "gcc make libc6-dev libcmocka-dev pkg-config libssl-dev openssl libsodium-dev" ;;
         # target: M4 cross toolchain + newlib (rdimon semihosting), qemu (mps2-an386),
         # host gcc/libc for the TCG plugin build/tools/tfm_icount.so (needs no glib
         # headers: tools/qemu_plugin/ declares the API itself; libglib2.0-dev kept for

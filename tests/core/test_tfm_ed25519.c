@@ -4,7 +4,11 @@
  * made by OpenSSL (`openssl pkeyutl -sign -rawin`, fresh keys) on random
  * messages, each verified, then refused after one changed bit in the
  * message, R, S or the key; S + L (non-canonical) and a key that is no point
- * refused; the sliced verifier takes exactly TFM_ED25519_STEPS steps. */
+ * refused; the sliced verifier takes exactly TFM_ED25519_STEPS steps; and
+ * against libsodium (Debian's libsodium-dev, a second well-kept verifier):
+ * keys and R of small order (forgeries the cofactorless equation alone
+ * accepts) and thousands of corrupted signatures, both verifiers agreeing
+ * on every one. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -14,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 #include <cmocka.h>
+#include <sodium.h>
 
 #include "tfm_ed25519.h"
 #include "tfm_sha512.h"
@@ -190,6 +195,92 @@ static void openssl_signatures(void **state)
     }
 }
 
+/* The eight points of small order, each as public key and as R with S = 0 and
+ * with S = 1 (A = identity, R = identity, S = 0 satisfies [S]B = R + [k]A for
+ * every message): refused, as by libsodium. */
+static void small_order_refused(void **state)
+{
+    (void)state;
+    static const char *const k_y[5] = {
+        "0100000000000000000000000000000000000000000000000000000000000000",
+        "ecffffffffffffffffffffffffffffffffffffffffffffffffffffffffffff7f",
+        "0000000000000000000000000000000000000000000000000000000000000000",
+        "26e8958fc2b227b045c3f489f2ef98f0d5dfac05d3c63339b13802886d53fc05",
+        "c7176a703d4dd84fba3c0b760d10670f2a2053fa2c39ccc64ec7fd7792ac037a"};
+    uint8_t pk[32], sk[64], good_pub[32];
+    crypto_sign_keypair(good_pub, sk);
+    uint8_t msg[40];
+    for (uint32_t i = 0; i < sizeof msg; i++) msg[i] = (uint8_t)rnd();
+    uint8_t good_sig[64];
+    crypto_sign_detached(good_sig, NULL, msg, sizeof msg, sk);
+    assert_int_equal(tfm_ed25519_verify(good_pub, good_sig, msg, sizeof msg), TFM_ED25519_VALID);
+    uint32_t cases = 0;
+    for (int a = 0; a < 5; a++) {
+        for (int sign = 0; sign < 2; sign++) {
+            hex(k_y[a], pk, 32);
+            pk[31] |= (uint8_t)(sign << 7);
+            for (int r = 0; r < 5; r++) {
+                for (int s0 = 0; s0 < 2; s0++) {
+                    uint8_t sig[64] = {0};
+                    hex(k_y[r], sig, 32);
+                    sig[32] = (uint8_t)s0;
+                    assert_int_equal(tfm_ed25519_verify(pk, sig, msg, sizeof msg), TFM_ED25519_INVALID);
+                    assert_int_not_equal(crypto_sign_verify_detached(sig, msg, sizeof msg, pk), 0);
+                    cases++;
+                }
+            }
+            /* a small-order key with a genuine signature of another key */
+            assert_int_equal(tfm_ed25519_verify(pk, good_sig, msg, sizeof msg), TFM_ED25519_INVALID);
+            /* a genuine key with a small-order R */
+            uint8_t sig[64];
+            memcpy(sig, good_sig, 64);
+            memcpy(sig, pk, 32);
+            assert_int_equal(tfm_ed25519_verify(good_pub, sig, msg, sizeof msg), TFM_ED25519_INVALID);
+            assert_int_not_equal(crypto_sign_verify_detached(sig, msg, sizeof msg, good_pub), 0);
+        }
+    }
+    assert_int_equal(cases, 100);
+}
+
+/* libsodium's keys and signatures, then one to three random byte changes in the
+ * key, R, S or the message: tfm_ed25519_verify and libsodium agree on each. */
+static void libsodium_agrees(void **state)
+{
+    (void)state;
+    uint32_t valid = 0, invalid = 0;
+    for (int n = 0; n < 40; n++) {
+        uint8_t pub[32], sk[64], sig[64], msg[300];
+        crypto_sign_keypair(pub, sk);
+        const uint32_t len = rnd() % (uint32_t)sizeof msg;
+        for (uint32_t i = 0; i < len; i++) msg[i] = (uint8_t)rnd();
+        crypto_sign_detached(sig, NULL, msg, len, sk);
+        for (int m = 0; m < 50; m++) {
+            uint8_t p2[32], s2[64], m2[300];
+            memcpy(p2, pub, 32);
+            memcpy(s2, sig, 64);
+            memcpy(m2, msg, len);
+            const uint32_t changes = m == 0 ? 0u : 1u + rnd() % 3u;
+            for (uint32_t c = 0; c < changes; c++) {
+                const uint32_t where = rnd() % 4u, b = rnd();
+                const uint8_t x = (uint8_t)(1u + rnd() % 255u);
+                if (where == 0u) p2[b % 32u] ^= x;
+                else if (where == 1u) s2[b % 32u] ^= x;
+                else if (where == 2u) s2[32u + b % 32u] ^= x;
+                else if (len > 0u) m2[b % len] ^= x;
+            }
+            const int theirs = crypto_sign_verify_detached(s2, m2, len, p2) == 0;
+            const int ours = tfm_ed25519_verify(p2, s2, m2, len) == TFM_ED25519_VALID;
+            if (ours != theirs) {
+                fail_msg("key %d change %d: tfm_ed25519 %d, libsodium %d", n, m, ours, theirs);
+            }
+            valid += (uint32_t)ours;
+            invalid += (uint32_t)!ours;
+        }
+    }
+    print_message("libsodium agrees on %u valid and %u invalid signatures\n", valid, invalid);
+    assert_true(valid >= 40u && invalid >= 1900u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -197,6 +288,11 @@ int main(void)
         cmocka_unit_test(sha512_openssl),
         cmocka_unit_test(rfc8032_vectors),
         cmocka_unit_test(openssl_signatures),
+        cmocka_unit_test(small_order_refused),
+        cmocka_unit_test(libsodium_agrees),
     };
+    if (sodium_init() < 0) {
+        return 1;
+    }
     return cmocka_run_group_tests(tests, setup, teardown);
 }
