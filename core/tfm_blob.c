@@ -552,6 +552,12 @@ static const range_t k_ranges[] = {
     {(uint16_t)TFM_TABLE_MUX_DRIVE_CURVE, 1u, 0u, 0, 0, HI_MU},
     {(uint16_t)TFM_TABLE_MUY_CURVE, 1u, 0u, 0, 0, HI_MU},
     {(uint16_t)TFM_TABLE_TRAIL_CURVE, 1u, 0u, -(Q16(3) / 10), (Q16(3) / 10), HI_FIXED},
+    /* optional: the free radius grows with speed by a few mm (MF-Tyre 6.1 qV1; 5 cm at 100 m/s
+     * would be a tire coming apart), the lateral force at zero slip angle (ply-steer, conicity,
+     * the combined-slip offset) stays a small part of Fz */
+    {(uint16_t)TFM_TABLE_ROLLING_RADIUS_SPEED, 1u, 0u, -(Q16(1) / 20), (Q16(1) / 20), HI_FIXED},
+    {(uint16_t)TFM_TABLE_FY_BRAKE_CURVE, 1u, 0u, -(Q16(1) / 2), (Q16(1) / 2), HI_FIXED},
+    {(uint16_t)TFM_TABLE_FY_DRIVE_CURVE, 1u, 0u, -(Q16(1) / 2), (Q16(1) / 2), HI_FIXED},
 };
 
 #define RANGE_COUNT ((uint32_t)(sizeof(k_ranges) / sizeof(k_ranges[0])))
@@ -564,11 +570,17 @@ const char *tfm_blob_table_name(uint32_t table_id)
         "RELAX_Y", "ROLLING_RADIUS", "MU_STATIC", "FRICTION_DECAY",
     };
     static const char *const curve[4] = {"MUX_BRAKE_CURVE", "MUX_DRIVE_CURVE", "MUY_CURVE", "TRAIL_CURVE"};
+    static const char *const optional_curve[2] = {"FY_BRAKE_CURVE", "FY_DRIVE_CURVE"};
     const char *name = "?";
     if ((table_id >= (uint32_t)TFM_TABLE_SET_SCALAR_FIRST) && (table_id <= (uint32_t)TFM_TABLE_SET_SCALAR_LAST)) {
         name = scalar[table_id - (uint32_t)TFM_TABLE_SET_SCALAR_FIRST];
     } else if ((table_id >= (uint32_t)TFM_TABLE_SET_CURVE_FIRST) && (table_id <= (uint32_t)TFM_TABLE_SET_CURVE_LAST)) {
         name = curve[table_id - (uint32_t)TFM_TABLE_SET_CURVE_FIRST];
+    } else if (table_id == (uint32_t)TFM_TABLE_ROLLING_RADIUS_SPEED) {
+        name = "ROLLING_RADIUS_SPEED";
+    } else if ((table_id >= (uint32_t)TFM_TABLE_SET_OPTIONAL_CURVE_FIRST) &&
+               (table_id <= (uint32_t)TFM_TABLE_SET_OPTIONAL_CURVE_LAST)) {
+        name = optional_curve[table_id - (uint32_t)TFM_TABLE_SET_OPTIONAL_CURVE_FIRST];
     } else {
         /* unknown id */
     }

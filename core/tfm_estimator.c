@@ -354,7 +354,16 @@ EST_PHASE static void est_wheel_limits(const tfm_est_t *est, uint32_t w, est_whe
     /* rolling radius of wheel w: the configured one or the table's (0.1 .. 2 m) */
     int32_t re_q28 = est->cfg.rolling_radius_q28[w];
     if (re_q28 == 0) {
-        re_q28 = est_clamp(tfm_est_scalar_q(set, EST_SLOT(TFM_TABLE_ROLLING_RADIUS), raw, 28),
+        /* the table's radius at standstill plus its growth with speed,
+         * ROLLING_RADIUS_SPEED (V / 100 m/s)^2 (MF-Tyre 6.1 free radius
+         * R_Omega = R0 (qre0 + qV1 (Omega R0 / V0)^2), Omega R0 taken as |Vx|;
+         * 0 without the optional table): V = wk->D <= 200 m/s (Q16.16), so
+         * V / 100 <= 2 (V 2^32 / 100 < 2^56) and its square <= 4 (Q16.16);
+         * the growth (Q4.28, |.| <= 0.05 m by the range check) times it fits */
+        int32_t vr = est_mulu_b(wk->D, 42949673, 32u);                     /* V / 100 m/s, Q16.16 */
+        int32_t grow = est_shift_cal(raw[EST_RRS], 28 - 31 + (int32_t)set->opt_shift[0]); /* m, Q4.28 */
+        int32_t dre = est_mul(grow, est_mulu_b(vr, vr, 16u), 16u);
+        re_q28 = est_clamp(tfm_est_scalar_q(set, EST_SLOT(TFM_TABLE_ROLLING_RADIUS), raw, 28) + dre,
                            26843546, 536870912);
     }
     wk->re_q28 = re_q28;
@@ -564,6 +573,11 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                 }
                 /* the brush moment per unit trail times the zero-slip trail */
                 f.mz = est_mul_q16(scalar(set, TFM_TABLE_TRAIL, wk.raw), f.mz);   /* Q8.24 */
+            }
+            if (set->opt_data[1] != NULL) {
+                /* the lateral force at zero slip angle (ply-steer, conicity, slip ratio) */
+                tfm_est_curve_fy0(set, &wk, &s, o->slip_angle_peak_q16,
+                                  (uint32_t)(est->cfg.wheel_y_q16[w] < 0), &f);
             }
             int32_t util = tfm_est_ellipse(&f, wk.lim_b, wk.lim_d, wk.lim_l);
             est_wheel_outputs(&wk, &s, &f, util, o);

@@ -367,6 +367,12 @@ static inline uint32_t est_sqrt_u64(uint64_t x)
  *  the wheel's work area (tfm_est_step's frame) does not grow. */
 #define EST_ASD EST_SLOT(TFM_TABLE_FRICTION_DECAY)
 
+/** wk->raw[EST_RRS] after tfm_est_scalars: the trilinear sum of the optional
+ *  ROLLING_RADIUS_SPEED table (0 when the set has none; its Q format
+ *  set->opt_shift[0]), in the slot of HALF_LENGTH, which the step never reads
+ *  (so the wheel's work area does not grow). */
+#define EST_RRS EST_SLOT(TFM_TABLE_HALF_LENGTH)
+
 /** Number of scalar table slots (ids 1..16). */
 #define EST_SCALAR_SLOTS 16u
 
@@ -643,6 +649,26 @@ uint32_t tfm_est_curve_fy(const tfm_est_tables_t *set, const est_wheel_work_t *w
                           int32_t alpha_q16, int32_t camber_py, int32_t g_q16, est_force_t *f);
 /* curve_fx / _fy: g_q16 scales the curves (the sliding-speed friction,
  * tfm_estimator_curve.c); curve_fy's sign of Fy is that of alpha_q16. */
+
+/**
+ * The lateral force at zero slip angle of the optional FY_BRAKE_CURVE /
+ * FY_DRIVE_CURVE tables (tfm_tables.h; call only when the set has them):
+ * the tire's ply-steer and conicity force and the lateral force its slip
+ * ratio makes (MF-Tyre 6.1 / Pacejka 2012 sec. 4.3.2: SVy and Kya SHy of
+ * 4.E19-4.E29 at alpha = 0, weighted by G_yk, plus SVyk of 4.E58-4.E67),
+ * which the odd tables of the model cannot hold, read at the slip ratio
+ * s->kappa (|kappa| clamped to the axis without a flag: the force holds its
+ * edge value, as the Magic Formula clamps kappa to KPUMAX), scaled like the
+ * curves below the lowest road friction breakpoint, and faded out with the
+ * slip angle: times (1 - min(|alpha| / alpha_pk, 1))^2 (alpha_pk the lateral
+ * peak slip angle, Q16.16; the offsets shift the curve near alpha = 0, and
+ * beyond the peak the shifted curve's even part is small), then held within
+ * the lateral friction limit wk->lim_l and added to f->fy (Q8.24, internal
+ * axis: Fy = -fy Fz); right = 1 for a wheel on the right (wheel_y < 0),
+ * whose tire is the mirrored one (the opposite force).
+ */
+void tfm_est_curve_fy0(const tfm_est_tables_t *set, const est_wheel_work_t *wk, const est_slip_t *s,
+                       int32_t alpha_pk_q16, uint32_t right, est_force_t *f);
 /** Table model, TFM_EST_COMBINE_ELLIPSE: the slips of the curves, kappa / g
  *  into s->mu (Q8.24, signed) and atan(|tan alpha| / g) into s->r (Q16.16,
  *  with the sign of tan alpha), g into s->opk (the sliding-speed friction, tfm_estimator_curve.c). */

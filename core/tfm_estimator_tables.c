@@ -27,7 +27,8 @@
 #include "tfm_estimator_sums.h"
 
 #if defined(__SSE2__) && defined(__GNUC__)
-/* slot of each lane of the x86-64 sums' four groups (tfm_est_tables_t.sum_data) */
+/* slot of each lane of the x86-64 sums' four groups (tfm_est_tables_t.sum_data);
+ * lane 15 is the optional ROLLING_RADIUS_SPEED table (set by init) */
 static const uint8_t EST_SUMS_ORDER[16] = {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u, 11u, 12u, 13u, 14u, 15u, 15u};
 #endif
 
@@ -115,12 +116,58 @@ static tfm_est_status_t fail(tfm_est_detail_t *detail, tfm_est_status_t st,
     return st;
 }
 
-tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *blob,
-                                      const tfm_est_config_t *cfg, tfm_est_detail_t *detail)
+/* The axes of every table seen so far, by axis slot (TFM_EST_AXIS_*). */
+typedef struct {
+    tfm_blob_axis_t axis[TFM_EST_AXIS_COUNT];
+    uint32_t have[TFM_EST_AXIS_COUNT];
+} est_axes_seen_t;
+
+/* Ids of the optional tables, in the order of tfm_est_tables_t.opt_data. */
+static const uint32_t k_opt_id[TFM_EST_OPT_TABLES] = {
+    TFM_TABLE_ROLLING_RADIUS_SPEED, TFM_TABLE_FY_BRAKE_CURVE, TFM_TABLE_FY_DRIVE_CURVE
+};
+
+/* The three axes of table t (id; curve: its third axis is a slip axis):
+ * quantity and unit, and the same breakpoints as every other table on that
+ * axis slot; the loop stops at the first error. */
+static tfm_est_status_t table_axes(const tfm_blob_t *blob, const tfm_blob_table_t *t, uint32_t id,
+                                   uint32_t curve, est_axes_seen_t *sn, tfm_est_detail_t *detail)
 {
     static const uint32_t k_scalar_qty[3] = {TFM_QTY_VERTICAL_LOAD, TFM_QTY_ROAD_FRICTION,
                                              TFM_QTY_PRESSURE};
     static const uint32_t k_scalar_unit[3] = {TFM_UNIT_NEWTON, TFM_UNIT_NONE, TFM_UNIT_KPA};
+    tfm_est_status_t st = TFM_EST_OK;
+    for (uint32_t k = 0u; (k < 3u) && (st == TFM_EST_OK); k++) {
+        tfm_blob_axis_t ax;
+        uint32_t qty = k_scalar_qty[k];
+        uint32_t unit = k_scalar_unit[k];
+        uint32_t aslot = k;
+        if ((curve != 0u) && (k == 2u)) {
+            uint32_t angle = (uint32_t)((id == (uint32_t)TFM_TABLE_MUY_CURVE) ||
+                                        (id == (uint32_t)TFM_TABLE_TRAIL_CURVE));
+            qty = (angle != 0u) ? (uint32_t)TFM_QTY_SLIP_ANGLE : (uint32_t)TFM_QTY_SLIP_RATIO;
+            unit = (angle != 0u) ? (uint32_t)TFM_UNIT_RAD : (uint32_t)TFM_UNIT_NONE;
+            aslot = (angle != 0u) ? (uint32_t)TFM_EST_AXIS_SLIP_ANGLE
+                                  : (uint32_t)TFM_EST_AXIS_SLIP_RATIO;
+        }
+        if ((tfm_blob_axis(blob, t->axis_index[k], &ax) != 0) || (ax.quantity != qty) ||
+            (ax.unit != unit)) {
+            st = fail(detail, TFM_EST_ERR_TABLE_AXIS, id, k);
+        } else if (sn->have[aslot] == 0u) {
+            sn->axis[aslot] = ax;
+            sn->have[aslot] = 1u;
+        } else if (same_axis(&sn->axis[aslot], &ax) == 0) {
+            st = fail(detail, TFM_EST_ERR_AXIS_MISMATCH, id, k);
+        } else {
+            /* shared axis, same breakpoints */
+        }
+    }
+    return st;
+}
+
+tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *blob,
+                                      const tfm_est_config_t *cfg, tfm_est_detail_t *detail)
+{
     static const int32_t k_input_frac[TFM_EST_AXIS_COUNT] = {12, 16, 16, 16, 16};
     /* Expected unit of each table slot (0 = slot unused by the table set). */
     static const uint8_t k_table_unit[TFM_EST_TABLE_SLOTS] = {
@@ -132,13 +179,14 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
         TFM_UNIT_NONE, TFM_UNIT_S_PER_M,                 /* MU_STATIC, FRICTION_DECAY */
         TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_NONE, TFM_UNIT_METRE /* curves 32..35 */
     };
-    tfm_blob_axis_t seen[TFM_EST_AXIS_COUNT];
-    uint32_t have[TFM_EST_AXIS_COUNT] = {0u, 0u, 0u, 0u, 0u};
+    est_axes_seen_t ax_seen;
+    const tfm_blob_axis_t *seen = ax_seen.axis;
+    const uint32_t *have = ax_seen.have;
     uint32_t need = required_slots(cfg);
     tfm_est_status_t st = TFM_EST_OK;
 
     (void)memset(set, 0, sizeof *set);
-    (void)memset(seen, 0, sizeof seen);
+    (void)memset(&ax_seen, 0, sizeof ax_seen);
     for (uint32_t slot = 0u; (slot < TFM_EST_TABLE_SLOTS) && (st == TFM_EST_OK); slot++) {
         tfm_blob_table_t t;
         uint32_t id = slot_id(slot);
@@ -153,37 +201,39 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
         } else if ((slot < 16u) && (t.frac_bits == 0u)) {
             st = fail(detail, TFM_EST_ERR_TABLE_QFORMAT, id, 0u);
         } else {
-            /* the three axes; the loop stops at the first error (st) */
-            for (uint32_t k = 0u; (k < 3u) && (st == TFM_EST_OK); k++) {
-                tfm_blob_axis_t ax;
-                uint32_t qty = k_scalar_qty[k];
-                uint32_t unit = k_scalar_unit[k];
-                uint32_t aslot = k;
-                if ((slot >= 16u) && (k == 2u)) {
-                    uint32_t angle = (uint32_t)((id == (uint32_t)TFM_TABLE_MUY_CURVE) ||
-                                                (id == (uint32_t)TFM_TABLE_TRAIL_CURVE));
-                    qty = (angle != 0u) ? (uint32_t)TFM_QTY_SLIP_ANGLE : (uint32_t)TFM_QTY_SLIP_RATIO;
-                    unit = (angle != 0u) ? (uint32_t)TFM_UNIT_RAD : (uint32_t)TFM_UNIT_NONE;
-                    aslot = (angle != 0u) ? (uint32_t)TFM_EST_AXIS_SLIP_ANGLE
-                                          : (uint32_t)TFM_EST_AXIS_SLIP_RATIO;
-                }
-                if ((tfm_blob_axis(blob, t.axis_index[k], &ax) != 0) || (ax.quantity != qty) ||
-                    (ax.unit != unit)) {
-                    st = fail(detail, TFM_EST_ERR_TABLE_AXIS, id, k);
-                } else if (have[aslot] == 0u) {
-                    seen[aslot] = ax;
-                    have[aslot] = 1u;
-                } else if (same_axis(&seen[aslot], &ax) == 0) {
-                    st = fail(detail, TFM_EST_ERR_AXIS_MISMATCH, id, k);
-                } else {
-                    /* shared axis, same breakpoints */
-                }
-            }
+            st = table_axes(blob, &t, id, (uint32_t)(slot >= 16u), &ax_seen, detail);
             if (st == TFM_EST_OK) {
                 set->data[slot] = t.data;
                 set->shift[slot] = (int8_t)(16 - (int32_t)t.frac_bits);
             }
         }
+    }
+    /* the optional tables (tfm_tables.h): checked like the others when the
+     * blob has them, else NULL (their terms are then 0) */
+    for (uint32_t k = 0u; (k < TFM_EST_OPT_TABLES) && (st == TFM_EST_OK); k++) {
+        static const uint8_t k_opt_unit[TFM_EST_OPT_TABLES] = {TFM_UNIT_METRE, TFM_UNIT_NONE, TFM_UNIT_NONE};
+        tfm_blob_table_t t;
+        uint32_t id = k_opt_id[k];
+        if (tfm_blob_find_table(blob, id, &t) != 0) {
+            /* absent */
+        } else if (t.dims != 3u) {
+            st = fail(detail, TFM_EST_ERR_TABLE_DIMS, id, 0u);
+        } else if (t.unit != (uint32_t)k_opt_unit[k]) {
+            st = fail(detail, TFM_EST_ERR_TABLE_UNIT, id, 0u);
+        } else if (t.frac_bits == 0u) {
+            st = fail(detail, TFM_EST_ERR_TABLE_QFORMAT, id, 0u);
+        } else {
+            st = table_axes(blob, &t, id, (uint32_t)(k > 0u), &ax_seen, detail);
+            if (st == TFM_EST_OK) {
+                set->opt_data[k] = t.data;
+                set->opt_shift[k] = (int8_t)(16 - (int32_t)t.frac_bits);
+            }
+        }
+    }
+    if ((st == TFM_EST_OK) && ((set->opt_data[1] == NULL) != (set->opt_data[2] == NULL))) {
+        /* the braking and driving curves of the zero-slip-angle force come as a pair */
+        st = fail(detail, TFM_EST_ERR_MISSING_TABLE,
+                  (set->opt_data[1] == NULL) ? k_opt_id[1] : k_opt_id[2], 0u);
     }
     if (st == TFM_EST_OK) {
         for (uint32_t a = 0u; a < TFM_EST_AXIS_COUNT; a++) {
@@ -206,8 +256,8 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
         for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
             const int32_t rs = 15 - (int32_t)set->shift[slot];
             uint32_t r = (uint32_t)rs & 31u;
-            if (slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) {
-                r = 0u;   /* the sum is kept (tfm_est_scalar_q) */
+            if ((slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) || (slot == EST_RRS)) {
+                r = 0u;   /* the sum is kept (tfm_est_scalar_q; EST_RRS: ROLLING_RADIUS_SPEED, opt_shift[0]) */
             }
             set->sum_rsh[slot] = (uint8_t)r;
             set->sum_round[slot] = 0x80000000u + ((1u << r) >> 1);
@@ -231,7 +281,8 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
         }
 #if defined(__SSE2__) && defined(__GNUC__)
         for (uint32_t k = 0u; k < 16u; k++) {
-            const int16_t *d = set->data[EST_SUMS_ORDER[k]];
+            /* lane 15: the ROLLING_RADIUS_SPEED table (into raw[EST_RRS]) */
+            const int16_t *d = (k < 15u) ? set->data[EST_SUMS_ORDER[k]] : set->opt_data[0];
             set->sum_data[k] = (d != NULL) ? d : set->data[0];
             set->sum_keep[k] = (d != NULL) ? -1 : 0;
         }
@@ -316,10 +367,10 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
         raw[slot] = est_sum_q16(set, slot, est_cell_sum_dsp(set->data[slot], base, oq, ot, ou, &pw));
     }
-    raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
-#pragma GCC unroll 5
-    for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
-        const int16_t *d = set->data[slot];
+#pragma GCC unroll 6
+    for (uint32_t slot = EST_ALWAYS_SLOTS; slot < EST_SCALAR_SLOTS; slot++) {
+        /* slot 10 (HALF_LENGTH, not read by the step): ROLLING_RADIUS_SPEED */
+        const int16_t *d = (slot == EST_RRS) ? set->opt_data[0] : set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
             s = est_sum_q16(set, slot, est_cell_sum_dsp(d, base, oq, ot, ou, &pw));
@@ -341,7 +392,8 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
         const uint32_t ot = s0 * 2u;
         const uint32_t ou = ot + oq;
         /* the tables in group order, absent ones as table 0 with a zero lane
-         * mask (set by init: constant per blob); slot 10 is not read: 0 */
+         * mask (set by init: constant per blob); slot 10 (HALF_LENGTH, not
+         * read) gets lane 15, ROLLING_RADIUS_SPEED (0 when absent) */
         const int16_t *const *grp = set->sum_data;
         est_v4si keep_a;
         est_v4si keep_b;
@@ -355,7 +407,7 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
         (void)memcpy(&raw[4], &r1, sizeof r1);
         raw[8] = r2[0];
         raw[9] = r2[1];
-        raw[EST_ALWAYS_SLOTS] = 0;
+        raw[EST_RRS] = r3[3];
         raw[11] = r2[2];
         raw[12] = r2[3];
         raw[13] = r3[0];
@@ -372,9 +424,9 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
         raw[slot] = est_sum_q16(set, slot, est_cell_sum_c(&set->data[slot][base], n2, s0, &cw));
     }
-    raw[EST_ALWAYS_SLOTS] = 0;            /* HALF_LENGTH: not read by the step */
-    for (uint32_t slot = EST_ALWAYS_SLOTS + 1u; slot < EST_SCALAR_SLOTS; slot++) {
-        const int16_t *d = set->data[slot];
+    for (uint32_t slot = EST_ALWAYS_SLOTS; slot < EST_SCALAR_SLOTS; slot++) {
+        /* slot 10 (HALF_LENGTH, not read by the step): ROLLING_RADIUS_SPEED */
+        const int16_t *d = (slot == EST_RRS) ? set->opt_data[0] : set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
             s = est_sum_q16(set, slot, est_cell_sum_c(&d[base], n2, s0, &cw));

@@ -18,7 +18,16 @@
  *                nominal pressure.
  * Sign convention: ISO 8855 / SAE J670 (x forward, y left, z up;
  * kappa = (Omega re - Vx)/|Vx| > 0 driving, alpha = atan(Vsy/|Vx|)). Tables
- * hold magnitudes; the core applies the signs.
+ * hold magnitudes; the core applies the signs (the FY_*_KAPPA curves are
+ * signed: a force, not a magnitude).
+ *
+ * Optional tables (TFM_TABLE_SET_OPTIONAL_*): written by lut_gen only for a
+ * tire that has them (a Magic Formula .tir: its ply-steer / conicity and
+ * combined-slip lateral force at zero slip angle, its speed-dependent free
+ * radius); the physical models are symmetric in slip angle and their radius
+ * does not depend on speed, so their sets omit them, and a set without them
+ * runs as if they were zero (the blob format is unchanged: a core that does
+ * not know them ignores them).
  */
 #ifndef TFM_TABLES_H
 #define TFM_TABLES_H
@@ -48,17 +57,30 @@ typedef enum {
                                              brush curves over 0.5..1.5 x the peak slips (about 1.02..1.12 x the
                                              friction law's mu0) */
     TFM_TABLE_FRICTION_DECAY    = 16, /**< Dugoff As in mu = mu0 (1 - As Vs), unit S_PER_M */
+    /* ---- optional scalar table, axes (load, road friction, pressure) ---- */
+    TFM_TABLE_ROLLING_RADIUS_SPEED = 17, /**< growth of the effective rolling radius from standstill to
+                                              100 m/s, unit METRE: re(V) = ROLLING_RADIUS + this (V / 100 m/s)^2
+                                              (MF-Tyre 6.1 free radius R_Omega = R0 (qre0 + qV1 (Omega R0 / V0)^2):
+                                              R0 qV1 (100 m/s / V0)^2; ROLLING_RADIUS is then at V = 0) */
     /* ---- curve tables, axes (load, road friction, slip) ---- */
     TFM_TABLE_MUX_BRAKE_CURVE   = 32, /**< |Fx|/Fz vs |kappa| braking, unit NONE */
     TFM_TABLE_MUX_DRIVE_CURVE   = 33, /**< Fx/Fz vs kappa driving, unit NONE */
     TFM_TABLE_MUY_CURVE         = 34, /**< |Fy|/Fz vs |alpha|, unit NONE */
-    TFM_TABLE_TRAIL_CURVE       = 35  /**< pneumatic trail vs |alpha|, unit METRE */
+    TFM_TABLE_TRAIL_CURVE       = 35, /**< pneumatic trail vs |alpha|, unit METRE */
+    /* ---- optional curve tables, axes (load, road friction, |kappa|) ---- */
+    TFM_TABLE_FY_BRAKE_CURVE    = 36, /**< Fy/Fz at zero slip angle vs |kappa| braking, of the tire mounted
+                                           on the left (ISO 8855, signed; a right wheel's is the opposite:
+                                           the mirrored tire), unit NONE */
+    TFM_TABLE_FY_DRIVE_CURVE    = 37  /**< the same, driving */
 } tfm_table_id_t;
 
 #define TFM_TABLE_SET_SCALAR_FIRST 1
 #define TFM_TABLE_SET_SCALAR_LAST  16
 #define TFM_TABLE_SET_CURVE_FIRST  32
 #define TFM_TABLE_SET_CURVE_LAST   35
+#define TFM_TABLE_SET_OPTIONAL_SCALAR 17 /* TFM_TABLE_ROLLING_RADIUS_SPEED */
+#define TFM_TABLE_SET_OPTIONAL_CURVE_FIRST 36
+#define TFM_TABLE_SET_OPTIONAL_CURVE_LAST  37
 
 #ifdef __cplusplus
 }

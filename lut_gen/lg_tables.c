@@ -11,6 +11,7 @@
 
 #include "lg_blob_writer.h"
 #include "lg_dugoff_fit.h"
+#include "lg_mf.h"
 #include "lg_tables_peak.h"
 #include "tfm_blob.h"
 #include "tfm_tables.h"
@@ -18,8 +19,7 @@
 /* ---- table definitions -------------------------------------------------------- */
 
 enum { KIND_SCALAR = 0, KIND_SLIP = 1, KIND_ALPHA = 2 };
-#define N_SCALAR 16
-#define N_VALUES 16
+#define N_VALUES 17
 
 typedef struct {
     int id;
@@ -50,7 +50,32 @@ static const def_t k_defs[LG_TABLES_COUNT] = {
     {TFM_TABLE_MUX_DRIVE_CURVE, "mux_drive_curve", TFM_UNIT_NONE, KIND_SLIP, 1},
     {TFM_TABLE_MUY_CURVE, "muy_curve", TFM_UNIT_NONE, KIND_ALPHA, 0},
     {TFM_TABLE_TRAIL_CURVE, "trail_curve", TFM_UNIT_METRE, KIND_ALPHA, 1},
+    /* the optional tables of a Magic Formula tire (set->n_tables = LG_TABLES_COUNT) */
+    {TFM_TABLE_ROLLING_RADIUS_SPEED, "rolling_radius_speed", TFM_UNIT_METRE, KIND_SCALAR, 16},
+    {TFM_TABLE_FY_BRAKE_CURVE, "fy_brake_curve", TFM_UNIT_NONE, KIND_SLIP, 2},
+    {TFM_TABLE_FY_DRIVE_CURVE, "fy_drive_curve", TFM_UNIT_NONE, KIND_SLIP, 3},
 };
+
+/* Speed of the ROLLING_RADIUS_SPEED growth (tfm_tables.h), m/s */
+#define RADIUS_SPEED_REF 100.0
+
+/* The complete Magic Formula of an MF state (offsets kept, the tire on the
+ * file's side, no low-speed reduction) at (kappa, alpha = 0, gamma = 0),
+ * road mu, speed vx: its Fy / Fz and Re. */
+static int mf_full(const lg_tire_state_t *st, double kappa, double mu, double vx, double *fy_norm, double *re)
+{
+    lg_mf_input_t in = lg_mf_input(st->mf, st->fz_n, kappa, 0.0, 0.0);
+    lg_mf_output_t o;
+    in.vx_mps = vx;
+    in.pressure_pa = 1000.0 * st->pressure_kpa;
+    in.road_mu = mu;
+    if (lg_mf_eval(st->mf, &in, &o) != 0) {
+        return -1;
+    }
+    *fy_norm = o.fy_n / st->fz_n;
+    *re = o.re_m;
+    return 0;
+}
 
 static const int k_kind_axes[3][3] = {
     {LG_AX_LOAD, LG_AX_MU, LG_AX_PRESSURE},
@@ -315,6 +340,17 @@ static int eval_scalar(ctx_t *c, double fz, double mu, double p, double *v)
     v[11] = ck / st->carcass_x_n_per_m;
     v[12] = ca / st->carcass_y_n_per_m;
     v[13] = st->rolling_radius_m;
+    v[16] = 0.0;
+    if (st->mf != NULL) {
+        /* the file's Re at standstill and its growth to RADIUS_SPEED_REF */
+        double fy = 0.0, re0 = 0.0, re1 = 0.0;
+        if (mf_full(st, 0.0, mu, 0.0, &fy, &re0) != 0 || mf_full(st, 0.0, mu, RADIUS_SPEED_REF, &fy, &re1) != 0) {
+            ctx_fail(c, "Magic Formula evaluation failed (rolling radius)");
+            return -1;
+        }
+        v[13] = re0;
+        v[16] = re1 - re0;
+    }
     /* MU_STATIC, FRICTION_DECAY: Dugoff's effective mu0 of this (load,
      * pressure) fitted to the brush curves (lg_dugoff_fit.h; the same for
      * every road_mu), the law's own As */
@@ -340,6 +376,15 @@ static int eval_curve(ctx_t *c, int kind, double fz, double mu, double x, double
             return -1;
         }
         v[1] = o.fx_n / fz;
+        v[2] = 0.0;
+        v[3] = 0.0;
+        if (st->mf != NULL) {
+            double re = 0.0;
+            if (mf_full(st, -x, mu, c->speed, &v[2], &re) != 0 || mf_full(st, x, mu, c->speed, &v[3], &re) != 0) {
+                ctx_fail(c, "Magic Formula evaluation failed (lateral force at zero slip angle)");
+                return -1;
+            }
+        }
     } else {
         double a = (x > SMALL_SLIP) ? x : SMALL_SLIP;
         if (forces(c, st, 0.0, a, 0.0, mu, &o) != 0) {
@@ -740,8 +785,8 @@ int lg_tables_generate(const lg_tire_t *t, const lg_tables_options_t *opt, lg_ta
         (void)snprintf(err, err_size, "an axis cannot be represented (lg_blob_choose_axis_frac_bits)");
         return -1;
     }
-    set->n_tables = LG_TABLES_COUNT;
-    for (int i = 0; i < LG_TABLES_COUNT; i++) {
+    set->n_tables = (t->mf != NULL) ? LG_TABLES_COUNT : LG_TABLES_REQUIRED;
+    for (int i = 0; i < set->n_tables; i++) {
         lg_table_t *tb = &set->table[i];
         tb->id = k_defs[i].id;
         tb->name = k_defs[i].name;

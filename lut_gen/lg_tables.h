@@ -34,7 +34,15 @@
  *   RELAX_X, RELAX_Y  C_kappa / K_cx and C_alpha / K_cy (stretched string:
  *       relaxation length = slip stiffness / carcass stiffness, Pacejka 2012
  *       sec. 7.2 / 5.x);
- *   ROLLING_RADIUS  ring free rolling radius R*e (eq. 24) or the file's Re;
+ *   ROLLING_RADIUS  ring free rolling radius R*e (eq. 24) or the file's Re
+ *       at standstill (MF 6.1: Re at Vx = 0, its speed growth in
+ *       ROLLING_RADIUS_SPEED);
+ *   ROLLING_RADIUS_SPEED  (Magic Formula only) Re(100 m/s) - Re(0), the
+ *       qV1 term of the free radius (MF-Tyre 6.1; lg_mf.c rolling_radius);
+ *   FY_BRAKE_CURVE, FY_DRIVE_CURVE  (Magic Formula only) Fy / Fz of the
+ *       complete Magic Formula (offsets and combined slip, left tire) at
+ *       alpha = 0, gamma = 0 vs |kappa| braking / driving: ply-steer,
+ *       conicity and SVyk, which the odd tables above do not hold;
  *   MU_STATIC  Dugoff's effective mu0 / road_mu: least squares of the ECU's
  *       Dugoff + friction-ellipse force against the brush curves (Coulomb
  *       friction at the law's zero-speed value at the mean pressure, on the
@@ -86,7 +94,11 @@ enum {
     LG_AX_COUNT = 5
 };
 
-#define LG_TABLES_COUNT 20
+/** Tables of every set (TFM_TABLE_SET_SCALAR / _CURVE) ... */
+#define LG_TABLES_REQUIRED 20
+/** ... and of a Magic Formula tire's, with the optional ROLLING_RADIUS_SPEED,
+ *  FY_BRAKE_CURVE and FY_DRIVE_CURVE (tfm_tables.h) */
+#define LG_TABLES_COUNT 23
 /** Sliding-speed scale of the brush evaluations of every table [m/s]: 0 (the
  *  speed term is the ECU's, from FRICTION_DECAY). */
 #define LG_TABLES_SLIDING_SPEED 0.0

@@ -439,6 +439,90 @@ static void sliding_direction_on_every_shipped_tire(void **st)
     assert_int_equal(beyond_bad, 0u);
 }
 
+/* One step of wheels 0 (left) and 1 (right) at the same speed vx, slip
+ * ratio kappa (by the estimator's own radius re), slip angle alpha, load,
+ * pressure and road friction (wheel mode, table radius). */
+static void step_pair(tfm_est_t *est, tfm_est_output_t *out, double vx, double re, double kappa, double alpha,
+                      double fz, double mu)
+{
+    tfm_est_input_t in;
+    memset(&in, 0, sizeof in);
+    for (int w = 0; w < 2; w++) {
+        tfm_est_wheel_input_t *x = &in.wheel[w];
+        x->vx_q16 = (int32_t)lround(vx * 65536.0);
+        x->vy_q16 = (int32_t)lround(vx * tan(alpha) * 65536.0);
+        x->omega_q16 = (int32_t)lround((vx + vx * kappa) / re * 65536.0);
+        x->fz_q12 = (int32_t)lround(fz * 4096.0);
+        x->pressure_q16 = (int32_t)lround(200.0 * 65536.0);
+        x->mu_road_q16 = (int32_t)lround(mu * 65536.0);
+        x->valid = 0xFFFFFFFFu;
+    }
+    tfm_est_step(est, &in, out);
+}
+
+/* The optional tables of a Magic Formula set (tfm_tables.h), read by the
+ * default model: the rolling radius at the wheel's speed is the file's
+ * (MF-Tyre 6.1 free radius, qV1), the lateral force at zero slip angle the
+ * file's ply-steer / conicity / SVyk force (mirrored on the right wheel),
+ * faded out beyond the lateral peak (Fy odd in alpha there again). */
+static void mf_offsets_and_radius_speed(void **st)
+{
+    (void)st;
+    static lg_tir_t p;
+    static lg_table_set_t set;
+    lg_tire_t tire;
+    tfm_blob_t b;
+    tfm_est_t est;
+    tfm_est_output_t out;
+    tfm_est_config_t cfg;
+    tfm_est_detail_t d;
+    char err[256];
+    assert_int_equal(lg_tir_load("lut_gen/tires/tno-205-60r15-mf61.tir", &p, err, sizeof err), 0);
+    lg_mf_tire(&p, "tno-205-60r15-mf61.tir", &tire);
+    lg_tables_options_t o = {1, 0, 0.0, NULL};
+    assert_int_equal(lg_tables_generate(&tire, &o, &set, err, sizeof err), 0);
+    assert_int_equal(tfm_blob_validate(set.blob, (uint32_t)set.blob_len, &b), TFM_BLOB_OK);
+    tfm_est_default_config(&cfg);
+    assert_int_equal(tfm_est_init(&est, &b, &cfg, &d), TFM_EST_OK);
+    const double fz = 4000.0;
+    double worst_re = 0.0, worst_fy = 0.0;
+    for (int iv = 0; iv < 3; iv++) {
+        const double vx = (iv == 0) ? 3.0 : (iv == 1) ? 16.7 : 40.0;
+        step_pair(&est, &out, vx, 0.3, 0.0, 0.0, fz, 1.0);
+        const double re = out.wheel[0].rolling_radius_q16 / 65536.0;
+        lg_mf_input_t in = lg_mf_input(&p, fz, 0.0, 0.0, 0.0);
+        lg_mf_output_t m;
+        in.pressure_pa = 200e3;
+        in.vx_mps = vx;
+        assert_int_equal(lg_mf_eval(&p, &in, &m), 0);
+        worst_re = fmax(worst_re, fabs(re - m.re_m));
+        for (int im = 0; im < 2; im++) {
+            const double mu = (im == 0) ? 1.0 : 0.3;
+            for (int ik = 0; ik < 3; ik++) {
+                const double kappa = (ik == 0) ? 0.0 : (ik == 1) ? -0.05 : 0.03;
+                step_pair(&est, &out, vx, re, kappa, 0.0, fz, mu);
+                in.kappa = kappa;
+                in.road_mu = mu;
+                assert_int_equal(lg_mf_eval(&p, &in, &m), 0);
+                const double fy_l = out.wheel[0].fy_q12 / 4096.0, fy_r = out.wheel[1].fy_q12 / 4096.0;
+                assert_int_equal(out.wheel[0].fy_q12, -out.wheel[1].fy_q12);
+                worst_fy = fmax(worst_fy, fabs(fy_l - m.fy_n) / (mu * fz));
+                (void)fy_r;
+            }
+        }
+    }
+    /* beyond the lateral peak slip angle the force is odd in alpha again */
+    step_pair(&est, &out, 20.0, 0.3, -0.05, 0.3, fz, 1.0);
+    const int32_t fy_pos = out.wheel[0].fy_q12;
+    step_pair(&est, &out, 20.0, 0.3, -0.05, -0.3, fz, 1.0);
+    assert_int_equal(out.wheel[0].fy_q12, -fy_pos);
+    printf("  Magic Formula set: rolling radius within %.1f um of the file's at 3 .. 40 m/s; Fy at zero slip "
+           "angle within %.2f %% of mu Fz\n", 1e6 * worst_re, 100.0 * worst_fy);
+    assert_true(worst_re <= 5e-5);    /* the table's LSB 3.1e-5 m plus the Q16.16 output */
+    assert_true(worst_fy <= 0.01);
+    lg_table_set_free(&set);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -447,6 +531,7 @@ int main(void)
         cmocka_unit_test(combined_slip_against_2d_brush),
         cmocka_unit_test(speed_against_brush),
         cmocka_unit_test(sliding_direction_on_every_shipped_tire),
+        cmocka_unit_test(mf_offsets_and_radius_speed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

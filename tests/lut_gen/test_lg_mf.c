@@ -351,6 +351,30 @@ static void test_table_set(void **state)
     for (int ti = 0; ti < set.n_tables; ti++) {
         const lg_table_t *tb = &set.table[ti];
         assert_true(tb->ok);
+        if (tb->id == TFM_TABLE_FY_BRAKE_CURVE || tb->id == TFM_TABLE_FY_DRIVE_CURVE) {
+            /* the complete Magic Formula (offsets kept, left tire) at alpha = 0, at the set's speed */
+            const lg_axis_t *sl = &set.axis[LG_AX_SLIP];
+            const double sg = (tb->id == TFM_TABLE_FY_BRAKE_CURVE) ? -1.0 : 1.0;
+            double peak = 0.0;
+            for (int i = 0; i < ld->n; i++) {
+                for (int k = 0; k < sl->n; k++) {
+                    lg_mf_input_t in = lg_mf_input(&g_p, ld->v[i], sg * sl->v[k], 0.0, 0.0);
+                    lg_mf_output_t m;
+                    in.pressure_pa = 200e3;
+                    in.road_mu = mu->v[imu];
+                    assert_int_equal(lg_mf_eval(&g_p, &in, &m), 0);
+                    const double want = m.fy_n / ld->v[i];
+                    const double stored = ldexp((double)tb->raw[lg_table_index(&set, tb, i, imu, k)], -tb->frac_bits);
+                    if (!(fabs(stored - want) <= ldexp(1.0, -tb->frac_bits))) {
+                        fail_msg("%s at %.0f N, kappa %.4f: %.9g, evaluator %.9g", tb->name, ld->v[i],
+                                 sg * sl->v[k], stored, want);
+                    }
+                    peak = fmax(peak, fabs(want));
+                }
+            }
+            assert_true(peak > 0.01); /* this file has offsets: a table of zeros would pass the loop */
+            continue;
+        }
         if (tb->axes[2] != LG_AX_PRESSURE) {
             continue;
         }
@@ -368,8 +392,15 @@ static void test_table_set(void **state)
                 want = m.kxk_n / fz;
             } else if (tb->id == TFM_TABLE_CY_NORM) {
                 want = m.kya_n_per_rad / fz;
-            } else if (tb->id == TFM_TABLE_ROLLING_RADIUS) {
-                want = m.re_m;
+            } else if (tb->id == TFM_TABLE_ROLLING_RADIUS || tb->id == TFM_TABLE_ROLLING_RADIUS_SPEED) {
+                /* Re at standstill, and its growth to 100 m/s (qV1 of the free radius) */
+                lg_mf_output_t m0, m1;
+                in.vx_mps = 0.0;
+                assert_int_equal(lg_mf_eval(&g_p, &in, &m0), 0);
+                in.vx_mps = 100.0;
+                assert_int_equal(lg_mf_eval(&g_p, &in, &m1), 0);
+                want = (tb->id == TFM_TABLE_ROLLING_RADIUS) ? m0.re_m : m1.re_m - m0.re_m;
+                assert_true(m1.re_m - m0.re_m > 1e-3); /* R0 qV1 (100 / LONGVL)^2 = 8.7 mm */
             } else if (tb->id == TFM_TABLE_RELAX_X) {
                 want = m.sigma_kappa_m;
             } else if (tb->id == TFM_TABLE_RELAX_Y) {
