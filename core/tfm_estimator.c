@@ -359,10 +359,14 @@ EST_PHASE static void est_wheel_limits(const tfm_est_t *est, uint32_t w, est_whe
          * R_Omega = R0 (qre0 + qV1 (Omega R0 / V0)^2), Omega R0 taken as |Vx|;
          * 0 without the optional table): V = wk->D <= 200 m/s (Q16.16), so
          * V / 100 <= 2 (V 2^32 / 100 < 2^56) and its square <= 4 (Q16.16);
-         * the growth (Q4.28, |.| <= 0.05 m by the range check) times it fits */
-        int32_t vr = est_mulu_b(wk->D, 42949673, 32u);                     /* V / 100 m/s, Q16.16 */
-        int32_t grow = est_shift_cal(raw[EST_RRS], 28 - 31 + (int32_t)set->opt_shift[0]); /* m, Q4.28 */
-        int32_t dre = est_mul(grow, est_mulu_b(vr, vr, 16u), 16u);
+         * the growth (Q4.28, |.| <= 0.05 m by the range check) times it
+         * fits; the branch depends on the blob only */
+        int32_t dre = 0;
+        if (set->opt_data[0] != NULL) {
+            int32_t vr = est_mulu_b(wk->D, 42949673, 32u);                 /* V / 100 m/s, Q16.16 */
+            int32_t grow = est_shift_cal(raw[EST_RRS], 28 - 31 + (int32_t)set->opt_shift[0]); /* m, Q4.28 */
+            dre = est_mul(grow, est_mulu_b(vr, vr, 16u), 16u);
+        }
         re_q28 = est_clamp(tfm_est_scalar_q(set, EST_SLOT(TFM_TABLE_ROLLING_RADIUS), raw, 28) + dre,
                            26843546, 536870912);
     }
