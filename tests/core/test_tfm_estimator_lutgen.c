@@ -23,6 +23,7 @@
 #include "lg_tire.h"
 #include "lg_tire_model.h"
 #include "tfm_blob.h"
+#include "tfm_crc32.h"
 #include "tfm_default_calibration.h"
 #include "tfm_estimator.h"
 
@@ -520,6 +521,40 @@ static void mf_offsets_and_radius_speed(void **st)
            "angle within %.2f %% of mu Fz\n", 1e6 * worst_re, 100.0 * worst_fy);
     assert_true(worst_re <= 5e-5);    /* the table's LSB 3.1e-5 m plus the Q16.16 output */
     assert_true(worst_fy <= 0.01);
+    /* an optional table is checked like the others: FY_DRIVE_CURVE renamed to
+     * an unknown id leaves FY_BRAKE_CURVE without its pair (MISSING_TABLE),
+     * ROLLING_RADIUS_SPEED in another unit is refused (TABLE_UNIT) */
+    for (int c = 0; c < 2; c++) {
+        uint8_t *copy = malloc(set.blob_len);
+        assert_non_null(copy);
+        memcpy(copy, set.blob, set.blob_len);
+        const uint32_t dir = (uint32_t)copy[20] | ((uint32_t)copy[21] << 8) | ((uint32_t)copy[22] << 16) |
+                             ((uint32_t)copy[23] << 24);
+        const uint32_t want = (c == 0) ? TFM_TABLE_FY_DRIVE_CURVE : TFM_TABLE_ROLLING_RADIUS_SPEED;
+        int found = 0;
+        for (uint32_t i = 0; i < b.table_count; i++) {
+            uint8_t *t = copy + dir + 20u * i;
+            if (((uint32_t)t[0] | ((uint32_t)t[1] << 8)) == want) {
+                if (c == 0) {
+                    t[0] = 38u; /* not a table of tfm_tables.h */
+                } else {
+                    t[4] = (uint8_t)TFM_UNIT_NONE;
+                }
+                found = 1;
+            }
+        }
+        assert_true(found);
+        const uint32_t crc = tfm_crc32(copy, (uint32_t)set.blob_len - 4u);
+        for (int k = 0; k < 4; k++) {
+            copy[set.blob_len - 4u + (size_t)k] = (uint8_t)(crc >> (8 * k));
+        }
+        tfm_blob_t bc;
+        assert_int_equal(tfm_blob_validate(copy, (uint32_t)set.blob_len, &bc), TFM_BLOB_OK);
+        assert_int_equal(tfm_est_init(&est, &bc, &cfg, &d), (c == 0) ? TFM_EST_ERR_MISSING_TABLE : TFM_EST_ERR_TABLE_UNIT);
+        /* the missing one named */
+        assert_int_equal(d.table_id, (c == 0) ? (uint32_t)TFM_TABLE_FY_DRIVE_CURVE : (uint32_t)TFM_TABLE_ROLLING_RADIUS_SPEED);
+        free(copy);
+    }
     lg_table_set_free(&set);
 }
 
