@@ -523,8 +523,11 @@ static void mf_offsets_and_radius_speed(void **st)
     assert_true(worst_fy <= 0.01);
     /* an optional table is checked like the others: FY_DRIVE_CURVE renamed to
      * an unknown id leaves FY_BRAKE_CURVE without its pair (MISSING_TABLE),
-     * ROLLING_RADIUS_SPEED in another unit is refused (TABLE_UNIT) */
-    for (int c = 0; c < 2; c++) {
+     * ROLLING_RADIUS_SPEED in another unit is refused (TABLE_UNIT), with
+     * frac_bits 0 (TABLE_QFORMAT), as a 2-D table (TABLE_DIMS) */
+    static const tfm_est_status_t k_want[4] = {TFM_EST_ERR_MISSING_TABLE, TFM_EST_ERR_TABLE_UNIT,
+                                               TFM_EST_ERR_TABLE_QFORMAT, TFM_EST_ERR_TABLE_DIMS};
+    for (int c = 0; c < 4; c++) {
         uint8_t *copy = malloc(set.blob_len);
         assert_non_null(copy);
         memcpy(copy, set.blob, set.blob_len);
@@ -537,8 +540,20 @@ static void mf_offsets_and_radius_speed(void **st)
             if (((uint32_t)t[0] | ((uint32_t)t[1] << 8)) == want) {
                 if (c == 0) {
                     t[0] = 38u; /* not a table of tfm_tables.h */
-                } else {
+                } else if (c == 1) {
                     t[4] = (uint8_t)TFM_UNIT_NONE;
+                } else if (c == 2) {
+                    t[3] = 0u;
+                } else {
+                    /* the first two axes only: element_count n0 n1, axis 2 unused */
+                    tfm_blob_table_t ot;
+                    assert_int_equal(tfm_blob_find_table(&b, want, &ot), 0);
+                    const uint32_t n01 = ot.length[0] * ot.length[1];
+                    t[2] = 2u;
+                    t[8] = 0xFFu;
+                    for (int k = 0; k < 4; k++) {
+                        t[16 + k] = (uint8_t)(n01 >> (8 * k));
+                    }
                 }
                 found = 1;
             }
@@ -550,7 +565,7 @@ static void mf_offsets_and_radius_speed(void **st)
         }
         tfm_blob_t bc;
         assert_int_equal(tfm_blob_validate(copy, (uint32_t)set.blob_len, &bc), TFM_BLOB_OK);
-        assert_int_equal(tfm_est_init(&est, &bc, &cfg, &d), (c == 0) ? TFM_EST_ERR_MISSING_TABLE : TFM_EST_ERR_TABLE_UNIT);
+        assert_int_equal(tfm_est_init(&est, &bc, &cfg, &d), k_want[c]);
         /* the missing one named */
         assert_int_equal(d.table_id, (c == 0) ? (uint32_t)TFM_TABLE_FY_DRIVE_CURVE : (uint32_t)TFM_TABLE_ROLLING_RADIUS_SPEED);
         free(copy);
