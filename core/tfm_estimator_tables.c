@@ -122,11 +122,6 @@ typedef struct {
     uint32_t have[TFM_EST_AXIS_COUNT];
 } est_axes_seen_t;
 
-/* Ids of the optional tables, in the order of tfm_est_tables_t.opt_data. */
-static const uint32_t k_opt_id[TFM_EST_OPT_TABLES] = {
-    TFM_TABLE_ROLLING_RADIUS_SPEED, TFM_TABLE_FY_BRAKE_CURVE, TFM_TABLE_FY_DRIVE_CURVE
-};
-
 /* The three axes of table t (id; curve: its third axis is a slip axis):
  * quantity and unit, and the same breakpoints as every other table on that
  * axis slot; the loop stops at the first error. */
@@ -168,6 +163,10 @@ static tfm_est_status_t table_axes(const tfm_blob_t *blob, const tfm_blob_table_
 tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *blob,
                                       const tfm_est_config_t *cfg, tfm_est_detail_t *detail)
 {
+    /* ids of the optional tables, in the order of tfm_est_tables_t.opt_data */
+    static const uint32_t k_opt_id[TFM_EST_OPT_TABLES] = {
+        TFM_TABLE_ROLLING_RADIUS_SPEED, TFM_TABLE_FY_BRAKE_CURVE, TFM_TABLE_FY_DRIVE_CURVE
+    };
     static const int32_t k_input_frac[TFM_EST_AXIS_COUNT] = {12, 16, 16, 16, 16};
     /* Expected unit of each table slot (0 = slot unused by the table set). */
     static const uint8_t k_table_unit[TFM_EST_TABLE_SLOTS] = {
