@@ -455,6 +455,10 @@ EST_PHASE static void est_wheel_slip(const tfm_est_t *est, const tfm_est_input_t
      * Q8.24 form camber_py * 16 stays within int32 on a forged blob */
     s->camber_py = est_clamp(est_mul(scalar(set, TFM_TABLE_CGAMMA_NORM, raw), camber, 12u), -67108864,
                              67108864); /* Q12.20, 2^26 */
+    /* the radius is not read after this phase: from here wk->re_q28 holds the
+     * lateral peak slip angle (Q16.16, >= 0), negative on a right wheel, for
+     * tfm_est_curve_fy0 (one field: the step's frame) */
+    wk->re_q28 = est_signed(o->slip_angle_peak_q16, (uint32_t)(cfg->wheel_y_q16[w] < 0));
     o->status |= (uint32_t)TFM_ST_LOW_SPEED & (0u - low);
 }
 
@@ -564,6 +568,9 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                     o->status |= tfm_est_curve_fy(set, &wk, s.r, s.camber_py, s.opk, &f);
                     f.mz = est_mul_q16(f.mz, f.fy);   /* trail fy, Q8.24 */
                 }
+                if (set->opt_data[1] != NULL) {
+                    tfm_est_curve_fy0(set, &wk, &s, &f);   /* the zero-slip-angle force, as for Dugoff / Gim */
+                }
             } else {
                 est_wheel_brush(set, &wk, &s);
                 if (est->cfg.model == (uint32_t)TFM_EST_MODEL_GIM) {
@@ -575,13 +582,12 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                 } else {
                     tfm_est_dugoff(&s, est->cfg.combine, &f);
                 }
+                if (set->opt_data[1] != NULL) {
+                    /* the lateral force at zero slip angle (ply-steer, conicity, slip ratio) */
+                    tfm_est_curve_fy0(set, &wk, &s, &f);
+                }
                 /* the brush moment per unit trail times the zero-slip trail */
                 f.mz = est_mul_q16(scalar(set, TFM_TABLE_TRAIL, wk.raw), f.mz);   /* Q8.24 */
-            }
-            if (set->opt_data[1] != NULL) {
-                /* the lateral force at zero slip angle (ply-steer, conicity, slip ratio) */
-                tfm_est_curve_fy0(set, &wk, &s, o->slip_angle_peak_q16,
-                                  (uint32_t)(est->cfg.wheel_y_q16[w] < 0), &f);
             }
             int32_t util = tfm_est_ellipse(&f, wk.lim_b, wk.lim_d, wk.lim_l);
             est_wheel_outputs(&wk, &s, &f, util, o);

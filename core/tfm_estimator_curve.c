@@ -137,8 +137,9 @@ uint32_t tfm_est_curve_fy(const tfm_est_tables_t *set, const est_wheel_work_t *w
 }
 
 void tfm_est_curve_fy0(const tfm_est_tables_t *set, const est_wheel_work_t *wk, const est_slip_t *s,
-                       int32_t alpha_pk_q16, uint32_t right, est_force_t *f)
+                       est_force_t *f)
 {
+
     tfm_prelookup_t pk;
     est_curve_cell_t ck;
     int32_t ak = est_rsh32(est_abs(s->kappa), 8u);               /* Q16.16 */
@@ -158,17 +159,19 @@ void tfm_est_curve_fy0(const tfm_est_tables_t *set, const est_wheel_work_t *wk, 
 #endif
     int32_t fyb = est_shift_cal(sb, (int32_t)set->opt_shift[1] - 15);   /* Fy/Fz, Q16.16, |.| <= 1/2 */
     int32_t fyd = est_shift_cal(sd, (int32_t)set->opt_shift[2] - 15);
+    /* ISO Fy of the left tire; the right one's (wk->re_q28 < 0, est_wheel_slip)
+     * is the opposite */
     int32_t fy0 = est_sel((uint32_t)(s->kappa < 0), fyb, fyd);
-    /* fade with |alpha| / alpha_pk (alpha_pk <= 0: no peak, no offset) */
-    int32_t q = est_div_u(est_uabs(s->alpha), (uint32_t)est_max(alpha_pk_q16, 0), 16);
+    fy0 = est_sel((uint32_t)(wk->re_q28 < 0), est_neg(fy0), fy0);
+    /* fade with |alpha| / alpha_pk (alpha_pk = |wk->re_q28|; 0: no peak, no offset) */
+    int32_t q = est_div_u(est_uabs(s->alpha), est_uabs(wk->re_q28), 16);
     int32_t l = EST_ONE_Q16 - est_min(q, EST_ONE_Q16);               /* Q16.16, 0..1 */
     int32_t wgt = est_mulu_b(est_mulu_b(l, l, 16u), est_mu_scale(set, wk->mu_road), 16u);  /* Q8.24, 0..1 */
-    /* |fy0| <= 2^31 / 2^16 at most after the clamp below: Q8.24 product of a
-     * Q16.16 value <= 1/2 (range check) and a weight <= 1 */
+    /* a Q8.24 product of a Q16.16 value <= 1 (clamped; <= 1/2 by the range
+     * check) and a weight <= 1, held within the lateral limit; internal
+     * fy = -Fy / Fz */
     int32_t v = est_clamp(est_mul(est_clamp(fy0, -EST_ONE_Q16, EST_ONE_Q16), wgt, 16u), -wk->lim_l, wk->lim_l);
-    /* ISO Fy of the left tire; the right one's is the opposite; internal fy = -Fy / Fz */
-    int32_t fy_iso = est_sel(right, est_neg(v), v);
-    f->fy = est_sat64((int64_t)f->fy - (int64_t)fy_iso);
+    f->fy = est_sat64((int64_t)f->fy - (int64_t)v);
 }
 
 /* The table model's sliding-speed friction g = max(1 - As Vs, EST_DECAY_FLOOR)

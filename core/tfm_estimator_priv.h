@@ -521,7 +521,8 @@ typedef struct {
     int32_t lim_l;     /**< lateral, Q8.24, >= 0 */
     int32_t D;         /**< slip denominator, m/s, Q16.16, >= v_low / 2 (from est_wheel_slip on;
                             before it |Vx| of the wheel or vehicle, 0..100: est_wheel_limits) */
-    int32_t re_q28;    /**< rolling radius, m, Q4.28, 0.1..2 */
+    int32_t re_q28;    /**< rolling radius, m, Q4.28, 0.1..2 (after est_wheel_slip: the signed lateral
+                            peak slip angle of tfm_est_curve_fy0, Q16.16) */
     est_lm_cell_t lm;  /**< (load, road friction) cell of every table (est_wheel_cells) */
 } est_wheel_work_t;
 
@@ -661,14 +662,15 @@ uint32_t tfm_est_curve_fy(const tfm_est_tables_t *set, const est_wheel_work_t *w
  * edge value, as the Magic Formula clamps kappa to KPUMAX), scaled like the
  * curves below the lowest road friction breakpoint, and faded out with the
  * slip angle: times (1 - min(|alpha| / alpha_pk, 1))^2 (alpha_pk the lateral
- * peak slip angle, Q16.16; the offsets shift the curve near alpha = 0, and
- * beyond the peak the shifted curve's even part is small), then held within
- * the lateral friction limit wk->lim_l and added to f->fy (Q8.24, internal
- * axis: Fy = -fy Fz); right = 1 for a wheel on the right (wheel_y < 0),
- * whose tire is the mirrored one (the opposite force).
+ * peak slip angle, Q16.16, in wk->re_q28 (est_wheel_slip, after the radius
+ * is used), negative for a wheel on the right (wheel_y < 0), whose tire is
+ * the mirrored one (the opposite force); the offsets shift the curve
+ * near alpha = 0, and beyond the peak the shifted curve's even part is
+ * small), then held within the lateral friction limit wk->lim_l and added
+ * to f->fy (Q8.24, internal axis: Fy = -fy Fz).
  */
 void tfm_est_curve_fy0(const tfm_est_tables_t *set, const est_wheel_work_t *wk, const est_slip_t *s,
-                       int32_t alpha_pk_q16, uint32_t right, est_force_t *f);
+                       est_force_t *f);
 /** Table model, TFM_EST_COMBINE_ELLIPSE: the slips of the curves, kappa / g
  *  into s->mu (Q8.24, signed) and atan(|tan alpha| / g) into s->r (Q16.16,
  *  with the sign of tan alpha), g into s->opk (the sliding-speed friction, tfm_estimator_curve.c). */

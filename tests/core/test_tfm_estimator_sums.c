@@ -108,10 +108,11 @@ static void check_set(const tfm_blob_t *blob, const tfm_est_config_t *cfg, uint3
     }
     /* the conversion of every slot's sum to Q16.16 (est_sum_q16: constants
      * from init) is est_rsh32(raw, 15 - shift), the identity for the rolling
-     * radius (its sum is kept): sums of the range |raw| <= 2^30, the edges
-     * and every value around each rounding step of small sums */
+     * radius and the slot of the optional ROLLING_RADIUS_SPEED (EST_RRS: their
+     * sums are kept): sums of the range |raw| <= 2^30, the edges and every
+     * value around each rounding step of small sums */
     for (uint32_t slot = 0; slot < EST_SCALAR_SLOTS; slot++) {
-        const uint32_t r = (slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS))
+        const uint32_t r = ((slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) || (slot == EST_RRS))
                                ? 0u : (uint32_t)(15 - (int32_t)set->shift[slot]);
         for (long i = -70000; i < 200000; i++) {
             int32_t x;
