@@ -92,6 +92,14 @@
 #define VSE_SPEED_MAX_Q16 (100 * 65536) /* |v_ref|, |vy| <= 100 m/s */
 #define KAPPA_MIN_Q16   328         /* 0.5 % slip: below, no friction sample */
 #define FZ_MIN_Q12      (500 * 4096)
+/* bit positions of TFM_VSE_IN_* (of wheel 0: + w for wheel w) and TFM_VSE_W_* */
+#define IN_AX_BIT       20u
+#define IN_AY_BIT       21u
+#define IN_YAW_BIT      22u
+#define IN_STEER_BIT    23u
+#define IN_MC_BIT       24u
+#define W_SPEED_FAULT_BIT 0u
+#define W_BRAKE_FAULT_BIT 1u
 
 void tfm_vse_default_config(tfm_vse_config_t *cfg)
 {
@@ -294,20 +302,21 @@ typedef struct {
     int32_t t_drive_sum_q12;
 } vse_work_t;
 
-static uint32_t bit(uint32_t word, uint32_t mask) { return vse_nz(word & mask); }
+/* Bit k of word (0 or 1): one shift and mask (the TFM_VSE_IN_* and TFM_VSE_W_* bits by position). */
+static uint32_t bit(uint32_t word, uint32_t k) { return (word >> k) & 1u; }
 static uint32_t cnt_inc(uint32_t c) { return vse_umin(c + 1u, COUNT_SAT); }
 
 /* The vehicle-level inputs, clamped (invalid: 0). */
 static void inputs(const tfm_vse_t *est, const tfm_vse_input_t *in, vse_work_t *wk)
 {
     const uint32_t v = in->valid;
-    wk->ax_valid = bit(v, TFM_VSE_IN_AX);
+    wk->ax_valid = bit(v, IN_AX_BIT);
     wk->ax_raw_q16 = vse_clamp(in->ax_q16, -TFM_VSE_ACCEL_MAX_Q16, TFM_VSE_ACCEL_MAX_Q16);
     wk->ax_q16 = vse_sel(wk->ax_valid, wk->ax_raw_q16 - est->ax_bias_q16, 0);   /* |bias| <= 2 m/s^2 */
-    wk->ay_q16 = vse_sel(bit(v, TFM_VSE_IN_AY), vse_clamp(in->ay_q16, -TFM_VSE_ACCEL_MAX_Q16, TFM_VSE_ACCEL_MAX_Q16), 0);
-    wk->yaw_q16 = vse_sel(bit(v, TFM_VSE_IN_YAW), vse_clamp(in->yaw_q16, -TFM_VSE_YAW_MAX_Q16, TFM_VSE_YAW_MAX_Q16), 0);
-    wk->mc_q16 = vse_sel(bit(v, TFM_VSE_IN_MC), vse_clamp(in->mc_kpa_q16, 0, TFM_VSE_BRAKE_MAX_Q16), 0);
-    const int32_t steer = vse_sel(bit(v, TFM_VSE_IN_STEER),
+    wk->ay_q16 = vse_sel(bit(v, IN_AY_BIT), vse_clamp(in->ay_q16, -TFM_VSE_ACCEL_MAX_Q16, TFM_VSE_ACCEL_MAX_Q16), 0);
+    wk->yaw_q16 = vse_sel(bit(v, IN_YAW_BIT), vse_clamp(in->yaw_q16, -TFM_VSE_YAW_MAX_Q16, TFM_VSE_YAW_MAX_Q16), 0);
+    wk->mc_q16 = vse_sel(bit(v, IN_MC_BIT), vse_clamp(in->mc_kpa_q16, 0, TFM_VSE_BRAKE_MAX_Q16), 0);
+    const int32_t steer = vse_sel(bit(v, IN_STEER_BIT),
                                   vse_clamp(in->steer_q16, -TFM_VSE_STEER_MAX_Q16, TFM_VSE_STEER_MAX_Q16), 0);
     wk->cos_q16 = VSE_ONE_Q16 + vse_mulr(steer, steer, 17u);                      /* |steer| <= 0.8 */
     wk->cg_q16[0] = vse_mulr(wk->yaw_q16, est->half_track_q16, 16u);
@@ -326,7 +335,7 @@ static void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vs
 {
     tfm_vse_wheel_state_t *s = &est->w[w];
     const uint32_t n = est->cfg.filter_shift;
-    const uint32_t om_valid = bit(in->valid, TFM_VSE_IN_OMEGA(w));
+    const uint32_t om_valid = bit(in->valid, w);
     const int32_t om = vse_sel(om_valid, vse_clamp(in->omega_q16[w], 0, TFM_VSE_OMEGA_MAX_Q16), 0);
 
     /* dropout: no wheel loses 7/8 of > 20 rad/s in 1 ms (> 17,000 rad/s^2) */
@@ -337,12 +346,12 @@ static void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vs
 
     /* brake torque from the wheel pressure, or the master cylinder when that
      * signal is invalid or faulted (an upper bound) */
-    const uint32_t p_ok = bit(in->valid, TFM_VSE_IN_BRAKE(w)) & (bit(s->faults, (uint32_t)TFM_VSE_W_BRAKE_FAULT) ^ 1u);
+    const uint32_t p_ok = bit(in->valid, 4u + w) & (bit(s->faults, W_BRAKE_FAULT_BIT) ^ 1u);
     const int32_t p = vse_sel(p_ok, vse_clamp(in->brake_kpa_q16[w], 0, TFM_VSE_BRAKE_MAX_Q16), wk->mc_q16);
     const int32_t t_brake = vse_min(vse_mulr(p, est->cfg.brake_gain_q16[w >> 1], 20u), T_MAX_Q12); /* < 2^31 */
-    const int32_t t_drive = vse_sel(bit(in->valid, TFM_VSE_IN_DRIVE(w)),
+    const int32_t t_drive = vse_sel(bit(in->valid, 8u + w),
                                     vse_clamp(in->drive_nm_q12[w], -TFM_VSE_TORQUE_MAX_Q12, TFM_VSE_TORQUE_MAX_Q12), 0);
-    wk->t_brake_sum_q12 += t_brake / 4;    /* sums of quarters: |sum| < 2^31 */
+    wk->t_brake_sum_q12 += (int32_t)((uint32_t)t_brake >> 2); /* sums of quarters (t_brake >= 0): |sum| < 2^31 */
     wk->t_drive_sum_q12 += t_drive / 4;
     /* the torque delayed by about one tooth period (the speed's age) */
     s->t_hist_q12[est->tick & 7u] = vse_max(t_drive - t_brake, -T_MAX_Q12);
@@ -364,7 +373,7 @@ static void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vs
     const int32_t d_lat = wk->d_lat_q12[axle];
     const int32_t fz_m = vse_clamp(est->fz_static_q12[axle] + vse_sel(axle, d_long, -d_long) +
                                    vse_sel(w & 1u, d_lat, -d_lat), 0, TFM_VSE_FZ_MAX_Q12);
-    const uint32_t hint = bit(in->valid, TFM_VSE_IN_FZ(w));
+    const uint32_t hint = bit(in->valid, 12u + w);
     const int32_t fz_in = vse_clamp(in->fz_q12[w], 0, TFM_VSE_FZ_MAX_Q12);
     const uint32_t near = vse_ge(fz_in * 2, fz_m) & vse_le(fz_in, fz_m + (fz_m / 2));
     const uint32_t use_hint = hint & near;
@@ -374,7 +383,7 @@ static void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vs
     /* wheel speed referred to the CG: Omega r (1 + delta^2/2 front) + r_yaw y */
     const int32_t v = vse_mulr(om, s->r_cos_q28, 28u) + wk->cg_q16[w & 1u];   /* |.| < 800 m/s */
     wk->v_q16[w] = vse_clamp(v, 0, VSE_SPEED_MAX_Q16);
-    const uint32_t ok = om_valid & (bit(s->faults, (uint32_t)TFM_VSE_W_SPEED_FAULT) ^ 1u);
+    const uint32_t ok = om_valid & (bit(s->faults, W_SPEED_FAULT_BIT) ^ 1u);
     wk->plausible |= ok << w;
 }
 
@@ -529,7 +538,7 @@ static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w,
      * braking (> 1.5 %), its pressure reads ~0 and the torque balance with
      * it finds no braking force (< 5 % of Fz); counted up in each slot with
      * the pattern, down without, flagged at BRAKE_COUNT */
-    const uint32_t p_zero = bit(in->valid, TFM_VSE_IN_BRAKE(w)) & bit(in->valid, TFM_VSE_IN_MC) &
+    const uint32_t p_zero = bit(in->valid, 4u + w) & bit(in->valid, IN_MC_BIT) &
                             vse_gt(wk->mc_q16, MC_BRAKING_Q16) & vse_lt(in->brake_kpa_q16[w], P_ZERO_Q16);
     const uint32_t pattern = ok2 & p_zero & vse_lt(kappa_f, -983) & vse_gt(v_ref, V_MU_Q16) &
                              vse_gt(s->fx_q12, -(fz / 20));
@@ -554,11 +563,11 @@ static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w,
     mi.jw_q12 = jw;
     mi.err_q12 = vse_mulr(e_t, s->inv_radius_q16, 16u);
     mi.kerr_q16 = KERR_Q16 + vse_mulr(V_ERR_Q16, est->inv_v_q16, 16u);   /* inv_v <= 1 */
-    mi.tire_kpa_q16 = vse_sel(bit(in->valid, TFM_VSE_IN_TIRE_P(w)),
+    mi.tire_kpa_q16 = vse_sel(bit(in->valid, 16u + w),
                               vse_clamp(in->tire_kpa_q16[w], TFM_VSE_TIRE_P_MIN_Q16, TFM_VSE_TIRE_P_MAX_Q16),
                               est->cfg.tire_kpa_nom_q16);
     mi.axle = axle;
-    mi.gate = ok2 & moving & (vse_nz(s->brake_count) ^ 1u) & (bit(s->faults, (uint32_t)TFM_VSE_W_BRAKE_FAULT) ^ 1u) &
+    mi.gate = ok2 & moving & (vse_nz(s->brake_count) ^ 1u) & (bit(s->faults, W_BRAKE_FAULT_BIT) ^ 1u) &
               vse_gt(fz, FZ_MIN_Q12) & vse_gt(vse_abs(kappa_f), KAPPA_MIN_Q16);
     /* a wheel pressure reading ~0 while the driver brakes (p_zero) may be
      * the stuck-at-zero fault the check above is still confirming: its
@@ -596,7 +605,7 @@ static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vs
     est->a2_q16 = vse_sel(started_before, est->a2_q16, wk->ax_raw_q16);
     est->a1_q16 += vse_asr(wk->ax_raw_q16 - est->a1_q16, n);
     est->a2_q16 += vse_asr(est->a1_q16 - est->a2_q16, n);
-    const int32_t yaw = vse_sel(bit(in->valid, TFM_VSE_IN_YAW), vse_abs(wk->yaw_q16), INT32_MAX);
+    const int32_t yaw = vse_sel(bit(in->valid, IN_YAW_BIT), vse_abs(wk->yaw_q16), INT32_MAX);
     const uint32_t mc_on = vse_gt(wk->mc_q16, MC_OFF_Q16);
     const uint32_t unloaded = vse_lt(wk->t_brake_sum_q12, T_BRAKE_ON_Q12 / 4) & (mc_on ^ 1u) &
                               vse_lt(vse_abs(wk->t_drive_sum_q12), T_DRIVE_ON_Q12 / 4);
@@ -619,7 +628,7 @@ static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vs
 /* Lateral speed observer (every step). */
 static void lateral(tfm_vse_t *est, const tfm_vse_input_t *in, const vse_work_t *wk, tfm_vse_output_t *out)
 {
-    const uint32_t ok = bit(in->valid, TFM_VSE_IN_AY) & bit(in->valid, TFM_VSE_IN_YAW);
+    const uint32_t ok = bit(in->valid, IN_AY_BIT) & bit(in->valid, IN_YAW_BIT);
     const int32_t ay = vse_sel(ok, wk->ay_q16, 0);
     const int32_t yaw = vse_sel(ok, wk->yaw_q16, 0);
     const int32_t v = out->v_ref_q16;
