@@ -250,8 +250,6 @@ typedef struct {
     uint32_t mu_frac;          /**< frac bits of the mu breakpoints */
     uint32_t curve_shift;      /**< 16 - frac bits of the curve values */
     int32_t p_sens_q24[2];     /**< per axle d ln(mu_peak) / dp at the static load, 1/kPa, Q8.24 */
-    uint16_t inv_dmu_q8[TFM_AXIS_MAX_LENGTH]; /**< 1 / mu interval, UQ8.8 (saturated): [0] of 0..mu_0,
-                                                   [j + 1] of mu_j..mu_j+1 */
     /* the step's friction model: per axle at its static load and the nominal
      * pressure, on uniform grids of TFM_VSE_MU_GRID points (step 1/16) */
     uint16_t mu_of_peak_q14[2][TFM_VSE_MU_GRID]; /**< road mu whose braking peak |Fx|/Fz is i/16, Q2.14 */

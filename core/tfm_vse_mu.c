@@ -20,7 +20,7 @@
  * TFM_TABLE_MU_PEAK_BRAKE at the static load and mu 1 (central difference
  * over +-12 kPa), computed once at init.
  *
- * Cost: two prelookups, eight bilinear reads of one mu slice, one division.
+ * Cost: two prelookups, eight bilinear reads of one mu slice, two divisions.
  */
 #include <stddef.h>
 #include <string.h>
@@ -248,13 +248,6 @@ tfm_vse_status_t tfm_vse_mu_parse(tfm_vse_mu_model_t *m, const tfm_blob_t *blob,
         m->slip_shift = (int32_t)tb.ax_frac[2] - 16;
         m->mu_frac = tb.ax_frac[1];
         m->curve_shift = 16u - tb.frac_bits;
-        /* 1 / mu interval, UQ8.8: [0] of 0..mu_0, [j + 1] of mu_j..mu_j+1 */
-        for (uint32_t j = 0u; j < m->n_mu; j++) {
-            int32_t lo = (j == 0u) ? 0 : m->mu_bp[j - 1u];
-            int32_t d = m->mu_bp[j] - lo;
-            int32_t inv = tfm_div_q(1, d, m->mu_frac + 8u);
-            m->inv_dmu_q8[j] = (uint16_t)tfm_clamp_s32(inv, 0, 65535);
-        }
         if (table3(blob, (uint32_t)TFM_TABLE_ROLLING_RADIUS, (uint32_t)TFM_QTY_PRESSURE,
                    (uint32_t)TFM_UNIT_METRE, &tx) == 0) {
             /* pressure sensitivity and rolling radius per axle at the static load */
@@ -353,7 +346,8 @@ int32_t tfm_vse_mu_sample(const tfm_vse_mu_model_t *m, int32_t fx_q12, int32_t f
     const int32_t cb = vse_sel(below, c_lo, c_hi);
     const int32_t mua = vse_sel(below, 0, m->mu_bp[lo]);
     const int32_t mub = vse_sel(below, m->mu_bp[lo], m->mu_bp[hi]);
-    const int32_t inv = (int32_t)m->inv_dmu_q8[(below != 0u) ? 0u : hi];
+    /* 1 / the mu interval [mua, mub] (0..mu_0 below the table), UQ8.8, saturated */
+    const int32_t inv = tfm_clamp_s32(tfm_div_q(1, mub - mua, m->mu_frac + 8u), 0, 65535);
 
     const int32_t num = tfm_sat_sub_s32(afx, tfm_mul_q(ca, fz, 16u));
     const int32_t den = tfm_mul_q(tfm_sat_sub_s32(cb, ca), fz, 16u);
