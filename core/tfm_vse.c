@@ -100,6 +100,8 @@
 #define IN_MC_BIT       24u
 #define W_SPEED_FAULT_BIT 0u
 #define W_BRAKE_FAULT_BIT 1u
+#define WK_AX_VALID     4u   /* vse_work_t.plausible: ax valid */
+#define V_FREE_ROLL_BIT 6u   /* TFM_VSE_V_FREE_ROLL */
 
 void tfm_vse_default_config(tfm_vse_config_t *cfg)
 {
@@ -284,20 +286,30 @@ tfm_vse_status_t tfm_vse_recalibrate(tfm_vse_t *est, const tfm_blob_t *blob, con
 
 /* ---- the step ------------------------------------------------------------ */
 
+/* VSE_PHASE keeps a part of the step its own function (noinline; noclone
+ * keeps gcc from cloning it with a struct's fields as stack arguments), on
+ * every target: the step's deepest stack is then the frame of
+ * tfm_vse_step (its vse_work_t and vse_mu_in_t) plus the largest of its
+ * parts (the friction update), where the whole step in one function
+ * spilled its temporaries to 432 bytes.  Other compilers inline at will. */
+#if defined(__GNUC__) && defined(__has_attribute)
+#if __has_attribute(noclone)
+#define VSE_PHASE __attribute__((noinline, noclone))
+#else
+#define VSE_PHASE __attribute__((noinline))
+#endif
+#else
+#define VSE_PHASE
+#endif
+
 /* Per-step values passed between the parts. */
 typedef struct {
     int32_t v_q16[TFM_VSE_WHEELS];  /* wheel speeds referred to the CG, m/s, 0..100 */
     int32_t cg_q16[2];              /* r_yaw y of the left / right wheels, m/s */
-    int32_t d_long_q12;             /* m h ax / (2L), N */
-    int32_t d_lat_q12[2];           /* m h phi ay / t per axle, N */
-    uint32_t plausible;             /* bit w: wheel speed usable */
-    uint32_t ax_valid;
+    uint32_t plausible;             /* bit w: wheel speed usable; bit WK_AX_VALID: ax valid */
     int32_t ax_raw_q16;             /* ax as measured (clamped) */
-    int32_t ax_q16;                 /* ax used (bias removed; 0 if invalid) */
-    int32_t ay_q16;                 /* ay (clamped; 0 if invalid) */
     int32_t yaw_q16;                /* yaw rate (clamped; 0 if invalid) */
     int32_t mc_q16;                 /* master-cylinder pressure (clamped; 0 if invalid) */
-    int32_t cos_q16;                /* 1 + delta^2 / 2 of the front wheels */
     int32_t t_brake_sum_q12;
     int32_t t_drive_sum_q12;
 } vse_work_t;
@@ -306,32 +318,70 @@ typedef struct {
 static uint32_t bit(uint32_t word, uint32_t k) { return (word >> k) & 1u; }
 static uint32_t cnt_inc(uint32_t c) { return vse_umin(c + 1u, COUNT_SAT); }
 
-/* The vehicle-level inputs, clamped (invalid: 0). */
-static void inputs(const tfm_vse_t *est, const tfm_vse_input_t *in, vse_work_t *wk)
+/* ax used: the measured (clamped) less the learnt bias, 0 if invalid. */
+static int32_t input_ax(const tfm_vse_t *est, const vse_work_t *wk, uint32_t ax_valid)
+{
+    return vse_sel(ax_valid, wk->ax_raw_q16 - est->ax_bias_q16, 0);   /* |bias| <= 2 m/s^2 */
+}
+
+/* ay (clamped; 0 if invalid). */
+static int32_t input_ay(const tfm_vse_input_t *in)
+{
+    return vse_sel(bit(in->valid, IN_AY_BIT), vse_clamp(in->ay_q16, -TFM_VSE_ACCEL_MAX_Q16, TFM_VSE_ACCEL_MAX_Q16), 0);
+}
+
+/* 1 + delta^2 / 2 of the front wheels (the steer angle clamped; 0 if invalid). */
+static int32_t input_cos(const tfm_vse_input_t *in)
+{
+    const int32_t steer = vse_sel(bit(in->valid, IN_STEER_BIT),
+                                  vse_clamp(in->steer_q16, -TFM_VSE_STEER_MAX_Q16, TFM_VSE_STEER_MAX_Q16), 0);
+    return VSE_ONE_Q16 + vse_mulr(steer, steer, 17u);                      /* |steer| <= 0.8 */
+}
+
+/* The load of a wheel (every step): the model's fz_m, or the load hint when
+ * it is valid and within [0.5, 1.5] of that. */
+static void wheel_load(tfm_vse_wheel_state_t *s, const tfm_vse_input_t *in, uint32_t w, int32_t fz_m_raw)
+{
+    const int32_t fz_m = vse_clamp(fz_m_raw, 0, TFM_VSE_FZ_MAX_Q12);
+    const uint32_t hint = bit(in->valid, 12u + w);
+    const int32_t fz_in = vse_clamp(in->fz_q12[w], 0, TFM_VSE_FZ_MAX_Q12);
+    const uint32_t near = vse_ge(fz_in * 2, fz_m) & vse_le(fz_in, fz_m + (fz_m / 2));
+    const uint32_t use_hint = hint & near;
+    s->fz_q12 = vse_sel(use_hint, fz_in, fz_m);
+    s->fz_status = (use_hint * (uint32_t)TFM_VSE_W_FZ_INPUT) | ((hint & (near ^ 1u)) * (uint32_t)TFM_VSE_W_FZ_REJECTED);
+}
+
+/* The vehicle-level inputs, clamped (invalid: 0), and the four loads:
+ * Fz = Fz_static -/+ m h ax / (2L) -/+ m h phi ay / t (front +, left -). */
+VSE_PHASE static void inputs(tfm_vse_t *est, const tfm_vse_input_t *in, vse_work_t *wk)
 {
     const uint32_t v = in->valid;
-    wk->ax_valid = bit(v, IN_AX_BIT);
+    const uint32_t ax_valid = bit(v, IN_AX_BIT);
     wk->ax_raw_q16 = vse_clamp(in->ax_q16, -TFM_VSE_ACCEL_MAX_Q16, TFM_VSE_ACCEL_MAX_Q16);
-    wk->ax_q16 = vse_sel(wk->ax_valid, wk->ax_raw_q16 - est->ax_bias_q16, 0);   /* |bias| <= 2 m/s^2 */
-    wk->ay_q16 = vse_sel(bit(v, IN_AY_BIT), vse_clamp(in->ay_q16, -TFM_VSE_ACCEL_MAX_Q16, TFM_VSE_ACCEL_MAX_Q16), 0);
+    const int32_t ax = input_ax(est, wk, ax_valid);
+    const int32_t ay = input_ay(in);
     wk->yaw_q16 = vse_sel(bit(v, IN_YAW_BIT), vse_clamp(in->yaw_q16, -TFM_VSE_YAW_MAX_Q16, TFM_VSE_YAW_MAX_Q16), 0);
     wk->mc_q16 = vse_sel(bit(v, IN_MC_BIT), vse_clamp(in->mc_kpa_q16, 0, TFM_VSE_BRAKE_MAX_Q16), 0);
-    const int32_t steer = vse_sel(bit(v, IN_STEER_BIT),
-                                  vse_clamp(in->steer_q16, -TFM_VSE_STEER_MAX_Q16, TFM_VSE_STEER_MAX_Q16), 0);
-    wk->cos_q16 = VSE_ONE_Q16 + vse_mulr(steer, steer, 17u);                      /* |steer| <= 0.8 */
     wk->cg_q16[0] = vse_mulr(wk->yaw_q16, est->half_track_q16, 16u);
     wk->cg_q16[1] = -wk->cg_q16[0];
-    wk->d_long_q12 = vse_clamp(vse_mulr(est->long_k_q16, wk->ax_q16, 20u), -TFM_VSE_FZ_MAX_Q12, TFM_VSE_FZ_MAX_Q12);
-    wk->d_lat_q12[0] = vse_clamp(vse_mulr(est->lat_k_q16[0], wk->ay_q16, 20u), -TFM_VSE_FZ_MAX_Q12, TFM_VSE_FZ_MAX_Q12);
-    wk->d_lat_q12[1] = vse_clamp(vse_mulr(est->lat_k_q16[1], wk->ay_q16, 20u), -TFM_VSE_FZ_MAX_Q12, TFM_VSE_FZ_MAX_Q12);
     wk->t_brake_sum_q12 = 0;
     wk->t_drive_sum_q12 = 0;
-    wk->plausible = 0u;
+    wk->plausible = ax_valid << WK_AX_VALID;
+    /* the loads, |.| < 2^29 before the clamp */
+    const int32_t d_long = vse_clamp(vse_mulr(est->long_k_q16, ax, 20u), -TFM_VSE_FZ_MAX_Q12, TFM_VSE_FZ_MAX_Q12);
+    const int32_t d_lat_f = vse_clamp(vse_mulr(est->lat_k_q16[0], ay, 20u), -TFM_VSE_FZ_MAX_Q12, TFM_VSE_FZ_MAX_Q12);
+    const int32_t d_lat_r = vse_clamp(vse_mulr(est->lat_k_q16[1], ay, 20u), -TFM_VSE_FZ_MAX_Q12, TFM_VSE_FZ_MAX_Q12);
+    const int32_t fz_f = est->fz_static_q12[0] - d_long;
+    const int32_t fz_r = est->fz_static_q12[1] + d_long;
+    wheel_load(&est->w[0], in, 0u, fz_f - d_lat_f);
+    wheel_load(&est->w[1], in, 1u, fz_f + d_lat_f);
+    wheel_load(&est->w[2], in, 2u, fz_r - d_lat_r);
+    wheel_load(&est->w[3], in, 3u, fz_r + d_lat_r);
 }
 
 /* Every step, each wheel: plausibility counters, the torque's delay line,
  * the two filter stages on Omega and the net torque, and the CG speed. */
-static void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vse_work_t *wk)
+static inline void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vse_work_t *wk)
 {
     tfm_vse_wheel_state_t *s = &est->w[w];
     const uint32_t n = est->cfg.filter_shift;
@@ -366,20 +416,6 @@ static void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vs
     s->t1_q12 += vse_asr(t_net - s->t1_q12, n);       /* |.| <= T_MAX */
     s->t2_q12 += vse_asr(s->t1_q12 - s->t2_q12, n);
 
-    /* load (every step): Fz = Fz_static -/+ m h ax / (2L) -/+ m h phi ay / t (front +, left -),
-     * or the load hint when it is valid and within [0.5, 1.5] of that */
-    const uint32_t axle = w >> 1;
-    const int32_t d_long = wk->d_long_q12;
-    const int32_t d_lat = wk->d_lat_q12[axle];
-    const int32_t fz_m = vse_clamp(est->fz_static_q12[axle] + vse_sel(axle, d_long, -d_long) +
-                                   vse_sel(w & 1u, d_lat, -d_lat), 0, TFM_VSE_FZ_MAX_Q12);
-    const uint32_t hint = bit(in->valid, 12u + w);
-    const int32_t fz_in = vse_clamp(in->fz_q12[w], 0, TFM_VSE_FZ_MAX_Q12);
-    const uint32_t near = vse_ge(fz_in * 2, fz_m) & vse_le(fz_in, fz_m + (fz_m / 2));
-    const uint32_t use_hint = hint & near;
-    s->fz_q12 = vse_sel(use_hint, fz_in, fz_m);
-    s->fz_status = (use_hint * (uint32_t)TFM_VSE_W_FZ_INPUT) | ((hint & (near ^ 1u)) * (uint32_t)TFM_VSE_W_FZ_REJECTED);
-
     /* wheel speed referred to the CG: Omega r (1 + delta^2/2 front) + r_yaw y */
     const int32_t v = vse_mulr(om, s->r_cos_q28, 28u) + wk->cg_q16[w & 1u];   /* |.| < 800 m/s */
     wk->v_q16[w] = vse_clamp(v, 0, VSE_SPEED_MAX_Q16);
@@ -387,10 +423,19 @@ static void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vs
     wk->plausible |= ok << w;
 }
 
+/* Every step: wheel_fast of the four wheels. */
+VSE_PHASE static void wheels_fast(tfm_vse_t *est, const tfm_vse_input_t *in, vse_work_t *wk)
+{
+    for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
+        wheel_fast(est, in, w, wk);
+    }
+}
+
 /* Reference speed and its reciprocal (every step). */
 static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
 {
-    const uint32_t ax_valid = wk->ax_valid;
+    const uint32_t ax_valid = bit(wk->plausible, WK_AX_VALID);
+    const int32_t ax = input_ax(est, wk, ax_valid);
     const uint32_t drive = vse_gt(wk->t_drive_sum_q12, wk->t_brake_sum_q12 + (T_DRIVE_ON_Q12 / 4));
 
     /* the selected wheel: braking the fastest (the second fastest when the
@@ -409,13 +454,13 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
         vmin = vse_min(vmin, vse_sel(ok, wk->v_q16[w], VSE_SPEED_MAX_Q16));
         vnd = vse_max(vnd, vse_sel((est->driven_mask >> w) & 1u, -1, vh));
     }
-    const uint32_t any = vse_nz(wk->plausible);
+    const uint32_t any = vse_nz(wk->plausible & 0xFu);
     const uint32_t lone = vse_ge(vmax2, 0) & vse_gt(vmax - vmax2, 32768 + vse_mulr(vmax2, 1966, 16u));
     const int32_t v_brake = vse_sel(lone, vmax2, vmax);
     const int32_t v_drive = vse_sel(vse_ge(vnd, 0), vnd, vmin);
     const int32_t v_prev = est->v_ref_q24;
     const uint32_t started_before = est->started;
-    const int32_t v_pred = v_prev + vse_mulr(wk->ax_q16, DT_Q24_PER_Q16, 24u);     /* ax dt <= 0.032 m/s */
+    const int32_t v_pred = v_prev + vse_mulr(ax, DT_Q24_PER_Q16, 24u);     /* ax dt <= 0.032 m/s */
     const int32_t cand = vse_sel(any, vse_max(vse_sel(drive, v_drive, v_brake), 0) * 256, v_pred);
 
     /* slopes: m_fast toward free rolling, m_slow toward slip, 0 while all
@@ -443,7 +488,7 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
     const uint32_t inv_v = 0xFFFFFFFFu / (uint32_t)vse_max(v_q16, V_MIN_Q16);     /* one hardware division */
     est->inv_v_q16 = (int32_t)inv_v;
     out->v_ref_q16 = v_q16;
-    out->ax_q16 = wk->ax_q16;
+    out->ax_q16 = ax;
     est->vmax_q16 = vmax;
     est->vspread_q16 = vmax - vmin;
     out->status = (all_slip * (uint32_t)TFM_VSE_V_ALL_SLIP) | (drive * (uint32_t)TFM_VSE_V_DRIVE) |
@@ -482,14 +527,15 @@ static int32_t median4(const int32_t v[TFM_VSE_WHEELS])
     return (vse_max(lo1, lo2) + vse_min(hi1, hi2)) / 2;
 }
 
-/* The slot work of wheel w (every TFM_VSE_SLOTS steps): sensor delay, 1/r,
- * the slip at the force's instant, the stuck-signal and brake-pressure
- * checks, the friction update and the radius adaptation. */
-static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w,
-                       vse_work_t *wk, tfm_vse_output_t *out, uint32_t free_roll)
+/* The slot work of wheel w (every TFM_VSE_SLOTS steps), up to the friction
+ * update: sensor delay, 1/r, the slip at the force's instant, the
+ * stuck-signal and brake-pressure checks and the friction update's inputs
+ * (mi; the step calls tfm_vse_mu_update, then wheel_slot_end). */
+VSE_PHASE static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, const vse_work_t *wk,
+                                 const tfm_vse_output_t *out, vse_mu_in_t *mi_out)
 {
+    const uint32_t w = est->tick & (TFM_VSE_SLOTS - 1u);
     tfm_vse_wheel_state_t *s = &est->w[w];
-    tfm_vse_wheel_out_t *o = &out->wheel[w];
     const uint32_t axle = w >> 1;
     const int32_t v_ref = out->v_ref_q16;
     const int32_t om = s->omega_prev_q16;
@@ -501,7 +547,7 @@ static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w,
      * < 0.1 % per slot), the CG-speed factor (1 + delta^2 / 2 front) */
     const int32_t r = s->radius_q28 + vse_mulr(est->dr_dfz_q28[axle], fz - est->fz_static_q12[axle], 12u);
     s->r_q28 = r;
-    s->r_cos_q28 = vse_mulr(r, vse_sel(axle, VSE_ONE_Q16, wk->cos_q16), 16u);
+    s->r_cos_q28 = vse_mulr(r, vse_sel(axle, VSE_ONE_Q16, input_cos(in)), 16u);
     const int32_t prod = vse_mulr(r, s->inv_radius_q16, 28u);                  /* ~1, Q16 */
     s->inv_radius_q16 = vse_mulr(s->inv_radius_q16, vse_clamp((2 * VSE_ONE_Q16) - prod, 0, 2 * VSE_ONE_Q16), 16u);
 
@@ -554,7 +600,7 @@ static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w,
     const uint32_t tooth_ok = vse_ult(t_q8, (256u << n) + 1u);              /* tone_teeth 0: t_q8 = 0 */
     const uint32_t moving = vse_gt(v_f, V_MIN_Q16) & vse_gt(v_ref, V_FRICTION_Q16) & tooth_ok;
     const int32_t e_t = vse_min((vse_abs(s->t2_q12) / 8) + (vse_abs(jw) / 8), T_MAX_Q12);
-    vse_mu_in_t mi;
+    vse_mu_in_t mi;   /* (the caller's, *mi_out) */
     mi.fx_q12 = s->fx_q12;
     mi.fz_q12 = fz;
     mi.kappa_q16 = kappa_f;
@@ -575,8 +621,19 @@ static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w,
      * would then keep that wheel from slipping, hiding the fault) */
     mi.ub_gate = p_zero ^ 1u;
     s->gate = mi.gate;
-    const uint32_t fl = tfm_vse_mu_update(&est->mu, &est->cfg, &mi, &s->mu_hat_q16, &s->mu_conf_q16);
-    s->mu_flags = vse_usel(mi.gate, fl, s->mu_flags);
+    *mi_out = mi;
+}
+
+/* The slot work of wheel w after the friction update (fl its flags): the
+ * radius adaptation (in free rolling) and the wheel's outputs of the slot. */
+VSE_PHASE static void wheel_slot_end(tfm_vse_t *est, const vse_work_t *wk, tfm_vse_output_t *out, uint32_t fl)
+{
+    const uint32_t w = est->tick & (TFM_VSE_SLOTS - 1u);
+    tfm_vse_wheel_state_t *s = &est->w[w];
+    const uint32_t free_roll = bit(out->status, V_FREE_ROLL_BIT);   /* this step's, free_rolling */
+    tfm_vse_wheel_out_t *o = &out->wheel[w];
+    const uint32_t ok2 = bit(wk->plausible, w) & (bit(s->faults, W_SPEED_FAULT_BIT) ^ 1u);
+    s->mu_flags = vse_usel(s->gate, fl, s->mu_flags);
 
     /* radius factor (free rolling): r += r (mean v - v) / v / 256 per slot */
     const int32_t e = vse_mulr(est->vmean_q16 - wk->v_q16[w], est->inv_v_q16, 16u);   /* relative, Q16 */
@@ -586,10 +643,10 @@ static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w,
     s->radius_q28 = vse_clamp(s->radius_q28 + vse_sel(free_roll, dr, 0), r_nom - r_tol, r_nom + r_tol);
     o->status |= s->fz_status | (s->faults & ((uint32_t)TFM_VSE_W_SPEED_FAULT | (uint32_t)TFM_VSE_W_BRAKE_FAULT)) |
                  (fl & (uint32_t)TFM_VSE_W_MU_UPDATED);
-    o->fz_q12 = fz;
+    o->fz_q12 = s->fz_q12;
     o->fx_q12 = vse_sel(ok2, s->fx_q12, 0);
-    o->domega_q16 = domega;
-    o->radius_q28 = r;
+    o->domega_q16 = s->domega_q16;
+    o->radius_q28 = s->r_q28;
     o->mu_hat_q16 = s->mu_hat_q16;
     o->mu_conf_q16 = s->mu_conf_q16;
 }
@@ -610,7 +667,7 @@ static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vs
     const uint32_t unloaded = vse_lt(wk->t_brake_sum_q12, T_BRAKE_ON_Q12 / 4) & (mc_on ^ 1u) &
                               vse_lt(vse_abs(wk->t_drive_sum_q12), T_DRIVE_ON_Q12 / 4);
     est->free_count = vse_usel(unloaded, cnt_inc(est->free_count), 0u);
-    const uint32_t free_roll = vse_eq((int32_t)wk->plausible, 0xF) & wk->ax_valid & vse_ult(FREE_STEPS - 1u, est->free_count) &
+    const uint32_t free_roll = vse_eq((int32_t)wk->plausible, 0x1F) /* four wheels and ax */ & vse_ult(FREE_STEPS - 1u, est->free_count) &
                                vse_gt(out->v_ref_q16, V_FREE_Q16) & vse_lt(est->vspread_q16, 32768) & vse_lt(yaw, 3277);
     int32_t a_wheels = 0;
     for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
@@ -626,10 +683,10 @@ static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vs
 }
 
 /* Lateral speed observer (every step). */
-static void lateral(tfm_vse_t *est, const tfm_vse_input_t *in, const vse_work_t *wk, tfm_vse_output_t *out)
+VSE_PHASE static void lateral(tfm_vse_t *est, const tfm_vse_input_t *in, const vse_work_t *wk, tfm_vse_output_t *out)
 {
     const uint32_t ok = bit(in->valid, IN_AY_BIT) & bit(in->valid, IN_YAW_BIT);
-    const int32_t ay = vse_sel(ok, wk->ay_q16, 0);
+    const int32_t ay = vse_sel(ok, input_ay(in), 0);
     const int32_t yaw = vse_sel(ok, wk->yaw_q16, 0);
     const int32_t v = out->v_ref_q16;
     const int32_t vy = vse_asr(est->vy_q24, 8u);
@@ -648,26 +705,35 @@ static void lateral(tfm_vse_t *est, const tfm_vse_input_t *in, const vse_work_t 
     out->status |= ((ok ^ 1u) | vse_eq(wgt, 0)) * (uint32_t)TFM_VSE_V_VY_OPEN;
 }
 
+/* Every step: the reference speed, each wheel's slip and held outputs, free
+ * rolling and the accelerometer bias (TFM_VSE_V_FREE_ROLL in out->status). */
+VSE_PHASE static void vehicle(tfm_vse_t *est, const tfm_vse_input_t *in, vse_work_t *wk, tfm_vse_output_t *out)
+{
+    const uint32_t slot = est->tick & (TFM_VSE_SLOTS - 1u);
+    const uint32_t started_before = est->started;
+    reference(est, wk, out);
+    int32_t vsum = 0;
+    for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
+        wheel_out(est, w, wk, out);
+        vsum += wk->v_q16[w] / 4;
+    }
+    est->vmean_q16 = vsum;
+    (void)free_rolling(est, in, wk, out, slot, started_before);
+}
+
 void tfm_vse_step(tfm_vse_t *est, const tfm_vse_input_t *in, tfm_vse_output_t *out)
 {
     if (out != NULL) {
         if ((est != NULL) && (in != NULL) && (est->initialized == VSE_INITIALIZED)) {
             vse_work_t wk;
-            const uint32_t slot = est->tick & (TFM_VSE_SLOTS - 1u);
+            vse_mu_in_t mi;
+            tfm_vse_wheel_state_t *s = &est->w[est->tick & (TFM_VSE_SLOTS - 1u)];
             inputs(est, in, &wk);
-            for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
-                wheel_fast(est, in, w, &wk);
-            }
-            const uint32_t started_before = est->started;
-            reference(est, &wk, out);
-            int32_t vsum = 0;
-            for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
-                wheel_out(est, w, &wk, out);
-                vsum += wk.v_q16[w] / 4;
-            }
-            est->vmean_q16 = vsum;
-            const uint32_t free_roll = free_rolling(est, in, &wk, out, slot, started_before);
-            wheel_slot(est, in, slot, &wk, out, free_roll);
+            wheels_fast(est, in, &wk);
+            vehicle(est, in, &wk, out);
+            wheel_slot(est, in, &wk, out, &mi);
+            const uint32_t fl = tfm_vse_mu_update(&est->mu, &est->cfg, &mi, &s->mu_hat_q16, &s->mu_conf_q16);
+            wheel_slot_end(est, &wk, out, fl);
             lateral(est, in, &wk, out);
             est->tick++;
         } else {
