@@ -340,12 +340,12 @@ static int32_t input_cos(const tfm_vse_input_t *in)
 
 /* The load of a wheel (every step): the model's fz_m, or the load hint when
  * it is valid and within [0.5, 1.5] of that. */
-static void wheel_load(tfm_vse_wheel_state_t *s, const tfm_vse_input_t *in, uint32_t w, int32_t fz_m_raw)
+static inline void wheel_load(tfm_vse_wheel_state_t *s, const tfm_vse_input_t *in, uint32_t w, int32_t fz_m_raw)
 {
     const int32_t fz_m = vse_clamp(fz_m_raw, 0, TFM_VSE_FZ_MAX_Q12);
     const uint32_t hint = bit(in->valid, 12u + w);
     const int32_t fz_in = vse_clamp(in->fz_q12[w], 0, TFM_VSE_FZ_MAX_Q12);
-    const uint32_t near = vse_ge(fz_in * 2, fz_m) & vse_le(fz_in, fz_m + (fz_m / 2));
+    const uint32_t near = vse_ger(fz_in * 2, fz_m) & vse_ler(fz_in, fz_m + (fz_m / 2));
     const uint32_t use_hint = hint & near;
     s->fz_q12 = vse_sel(use_hint, fz_in, fz_m);
     s->fz_status = (use_hint * (uint32_t)TFM_VSE_W_FZ_INPUT) | ((hint & (near ^ 1u)) * (uint32_t)TFM_VSE_W_FZ_REJECTED);
@@ -389,7 +389,7 @@ static inline void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_
     const int32_t om = vse_sel(om_valid, vse_clamp(in->omega_q16[w], 0, TFM_VSE_OMEGA_MAX_Q16), 0);
 
     /* dropout: no wheel loses 7/8 of > 20 rad/s in 1 ms (> 17,000 rad/s^2) */
-    const uint32_t drop = vse_gt(s->omega_prev_q16, OMEGA_DROP_MIN_Q16) & vse_lt(om * 8, s->omega_prev_q16);
+    const uint32_t drop = vse_gtr(s->omega_prev_q16, OMEGA_DROP_MIN_Q16) & vse_ltr(om * 8, s->omega_prev_q16);
     s->same_count = vse_usel(vse_eq(om, s->omega_prev_q16), cnt_inc(s->same_count), 0u);
     s->omega_prev_q16 = om;
     s->faults |= drop * (uint32_t)TFM_VSE_W_SPEED_FAULT;
@@ -436,7 +436,7 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
 {
     const uint32_t ax_valid = bit(wk->plausible, WK_AX_VALID);
     const int32_t ax = input_ax(est, wk, ax_valid);
-    const uint32_t drive = vse_gt(wk->t_drive_sum_q12, wk->t_brake_sum_q12 + (T_DRIVE_ON_Q12 / 4));
+    const uint32_t drive = vse_gtr(wk->t_drive_sum_q12, wk->t_brake_sum_q12 + (T_DRIVE_ON_Q12 / 4));
 
     /* the selected wheel: braking the fastest (the second fastest when the
      * fastest leads it by > 0.5 m/s + 3 %: one wheel alone faster than the
@@ -455,9 +455,9 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
         vnd = vse_max(vnd, vse_sel((est->driven_mask >> w) & 1u, -1, vh));
     }
     const uint32_t any = vse_nz(wk->plausible & 0xFu);
-    const uint32_t lone = vse_ge(vmax2, 0) & vse_gt(vmax - vmax2, 32768 + vse_mulr(vmax2, 1966, 16u));
+    const uint32_t lone = vse_ger(vmax2, 0) & vse_gtr(vmax - vmax2, 32768 + vse_mulr(vmax2, 1966, 16u));
     const int32_t v_brake = vse_sel(lone, vmax2, vmax);
-    const int32_t v_drive = vse_sel(vse_ge(vnd, 0), vnd, vmin);
+    const int32_t v_drive = vse_sel(vse_ger(vnd, 0), vnd, vmin);
     const int32_t v_prev = est->v_ref_q24;
     const uint32_t started_before = est->started;
     const int32_t v_pred = v_prev + vse_mulr(ax, DT_Q24_PER_Q16, 24u);     /* ax dt <= 0.032 m/s */
@@ -474,7 +474,7 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
     const uint32_t hold = all_slip & vse_ult(est->all_slip_count, ALL_SLIP_MAX + 1u);
     /* standstill: every plausible wheel below 0.3 m/s for 300 steps bounds
      * the reference to the fastest wheel + 0.3 m/s (no extrapolation runs away) */
-    est->still_count = vse_usel(any & vse_lt(vmax, STILL_Q16), cnt_inc(est->still_count), 0u);
+    est->still_count = vse_usel(any & vse_ltr(vmax, STILL_Q16), cnt_inc(est->still_count), 0u);
     const int32_t slow_side = vse_sel(hold, 0, slow);
     const int32_t lo = v_pred - vse_sel(drive, fast, slow_side);
     const int32_t hi = v_pred + vse_sel(drive, slow_side, fast);
@@ -483,7 +483,7 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
     v = vse_sel(vse_ult(STILL_STEPS - 1u, est->still_count), vse_min(v, (vmax + STILL_Q16) * 256), v);
     v = vse_clamp(v, 0, VSE_SPEED_MAX_Q16 * 256);
     est->v_ref_q24 = v;
-    est->started |= any & vse_gt(vmax, 0); /* the first wheel speed sets it */
+    est->started |= any & vse_gtr(vmax, 0); /* the first wheel speed sets it */
     const int32_t v_q16 = vse_asr(v, 8u);
     const uint32_t inv_v = 0xFFFFFFFFu / (uint32_t)vse_max(v_q16, V_MIN_Q16);     /* one hardware division */
     est->inv_v_q16 = (int32_t)inv_v;
@@ -505,7 +505,7 @@ static void wheel_out(const tfm_vse_t *est, uint32_t w, const vse_work_t *wk, tf
     const int32_t slip = vse_clamp(vse_mulr(wk->v_q16[w] - out->v_ref_q16, est->inv_v_q16, 16u),
                                    -VSE_ONE_Q16, 4 * VSE_ONE_Q16);
     o->slip_q16 = vse_sel(ok, slip, 0);
-    const uint32_t moving = vse_gt(wk->v_q16[w], V_MIN_Q16) & vse_gt(out->v_ref_q16, V_MIN_Q16);
+    const uint32_t moving = vse_gtr(wk->v_q16[w], V_MIN_Q16) & vse_gtr(out->v_ref_q16, V_MIN_Q16);
     o->status = s->fz_status | (s->faults & ((uint32_t)TFM_VSE_W_SPEED_FAULT | (uint32_t)TFM_VSE_W_BRAKE_FAULT)) |
                 (((ok & moving) ^ 1u) * (uint32_t)TFM_VSE_W_FX_INVALID) |
                 (s->mu_flags & ((uint32_t)TFM_VSE_W_MU_ABOVE | (uint32_t)TFM_VSE_W_MU_BELOW));
@@ -575,8 +575,8 @@ VSE_PHASE static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, cons
     const uint32_t ok = (wk->plausible >> w) & 1u;
     const int32_t med = median4(wk->v_q16);
     const int32_t dev_max = 6554 + vse_mulr(med, 1311, 16u);
-    const uint32_t stuck = ok & vse_ult(STUCK_STEPS - 1u, s->same_count) & vse_gt(om, 0) & vse_gt(med, V_MU_Q16) &
-                           vse_gt(vse_abs(wk->v_q16[w] - med), dev_max);
+    const uint32_t stuck = ok & vse_ult(STUCK_STEPS - 1u, s->same_count) & vse_gtr(om, 0) & vse_gtr(med, V_MU_Q16) &
+                           vse_gtr(vse_abs(wk->v_q16[w] - med), dev_max);
     s->faults |= stuck * (uint32_t)TFM_VSE_W_SPEED_FAULT;
     const uint32_t ok2 = ok & (stuck ^ 1u);
 
@@ -663,12 +663,12 @@ static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vs
     est->a1_q16 += vse_asr(wk->ax_raw_q16 - est->a1_q16, n);
     est->a2_q16 += vse_asr(est->a1_q16 - est->a2_q16, n);
     const int32_t yaw = vse_sel(bit(in->valid, IN_YAW_BIT), vse_abs(wk->yaw_q16), INT32_MAX);
-    const uint32_t mc_on = vse_gt(wk->mc_q16, MC_OFF_Q16);
-    const uint32_t unloaded = vse_lt(wk->t_brake_sum_q12, T_BRAKE_ON_Q12 / 4) & (mc_on ^ 1u) &
-                              vse_lt(vse_abs(wk->t_drive_sum_q12), T_DRIVE_ON_Q12 / 4);
+    const uint32_t mc_on = vse_gtr(wk->mc_q16, MC_OFF_Q16);
+    const uint32_t unloaded = vse_ltr(wk->t_brake_sum_q12, T_BRAKE_ON_Q12 / 4) & (mc_on ^ 1u) &
+                              vse_ltr(vse_abs(wk->t_drive_sum_q12), T_DRIVE_ON_Q12 / 4);
     est->free_count = vse_usel(unloaded, cnt_inc(est->free_count), 0u);
     const uint32_t free_roll = vse_eq((int32_t)wk->plausible, 0x1F) /* four wheels and ax */ & vse_ult(FREE_STEPS - 1u, est->free_count) &
-                               vse_gt(out->v_ref_q16, V_FREE_Q16) & vse_lt(est->vspread_q16, 32768) & vse_lt(yaw, 3277);
+                               vse_gtr(out->v_ref_q16, V_FREE_Q16) & vse_ltr(est->vspread_q16, 32768) & vse_ltr(yaw, 3277);
     int32_t a_wheels = 0;
     for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
         a_wheels += est->w[w].a_quarter_q16;   /* held from the wheels' slots; mean of four */
@@ -677,7 +677,7 @@ static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vs
     const uint32_t learn = free_roll & (vse_nz(slot) ^ 1u);
     est->ax_bias_q16 = vse_clamp(est->ax_bias_q16 + vse_sel(learn, db, 0), -BIAS_MAX_Q16, BIAS_MAX_Q16);
     out->ax_bias_q16 = est->ax_bias_q16;
-    out->status |= (vse_gt(vse_abs(est->ax_bias_q16), BIAS_FLAG_Q16) * (uint32_t)TFM_VSE_V_AX_BIAS) |
+    out->status |= (vse_gtr(vse_abs(est->ax_bias_q16), BIAS_FLAG_Q16) * (uint32_t)TFM_VSE_V_AX_BIAS) |
                    (free_roll * (uint32_t)TFM_VSE_V_FREE_ROLL);
     return free_roll;
 }
@@ -698,7 +698,7 @@ VSE_PHASE static void lateral(tfm_vse_t *est, const tfm_vse_input_t *in, const v
     const int32_t corr = vse_mulr(wgt, vse_clamp(vy_ss - vy, -VSE_SPEED_MAX_Q16 * 2, VSE_SPEED_MAX_Q16 * 2), 14u);
     const int32_t dvy = (ay - vse_mulr(yaw, v, 16u)) + corr;                  /* / 0.25 s */
     int32_t vy_new = est->vy_q24 + vse_mulr(dvy, DT_Q24_PER_Q16, 24u);
-    vy_new = vse_sel(vse_gt(v, V_MIN_Q16), vy_new, 0);
+    vy_new = vse_sel(vse_gtr(v, V_MIN_Q16), vy_new, 0);
     est->vy_q24 = vse_clamp(vy_new, -VSE_SPEED_MAX_Q16 * 256, VSE_SPEED_MAX_Q16 * 256);
     out->vy_q16 = vse_asr(est->vy_q24, 8u);
     out->vy_quality_q16 = vse_sel(ok, wgt, 0);

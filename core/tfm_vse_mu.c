@@ -423,9 +423,9 @@ uint32_t tfm_vse_mu_update(const tfm_vse_mu_model_t *m, const tfm_vse_config_t *
     const int32_t mu_lb = vse_grid(m->mu_of_peak_q14[a], TFM_VSE_MU_GRID, f_lb, 12u) * 4;
 
     const uint32_t gate = in->gate & 1u;
-    const uint32_t rel = gate & vse_le(vse_min(err, INT32_MAX / 2) * 2, afx);
-    const uint32_t past = vse_gt(ak, kpk + (kpk / 4) + PAST_ABS_Q16);
-    const uint32_t near = vse_ge(ak, kpk - (kpk / 8));
+    const uint32_t rel = gate & vse_ler(vse_min(err, INT32_MAX / 2) * 2, afx);
+    const uint32_t past = vse_gtr(ak, kpk + (kpk / 4) + PAST_ABS_Q16);
+    const uint32_t near = vse_ger(ak, kpk - (kpk / 8));
     /* the wheel runs into the unstable side of the curve: its slip grows
      * (by > 0.2 % in 4 ms, beyond half the peak slip) while the inertia term
      * takes more than a third of the net torque, of the same sign (a braked
@@ -434,13 +434,13 @@ uint32_t tfm_vse_mu_update(const tfm_vse_mu_model_t *m, const tfm_vse_config_t *
     const int32_t akp = vse_min(vse_abs(vse_max(in->kappa_prev_q16, -INT32_MAX)), VSE_ONE_Q16);
     const int32_t t2 = vse_clamp(in->t2_q12, -(INT32_MAX / 4), INT32_MAX / 4);
     const int32_t jw = vse_clamp(in->jw_q12, -(INT32_MAX / 4), INT32_MAX / 4);
-    const uint32_t same_sign = (vse_lt(t2, 0) & vse_lt(jw, 0)) | (vse_gt(t2, 0) & vse_gt(jw, 0));
-    const uint32_t unstable = same_sign & vse_gt(ak, kpk / 2) & vse_gt(ak, akp + RISE_Q16) &
-                              vse_gt(3 * vse_abs(jw), vse_abs(t2));
+    const uint32_t same_sign = (vse_ltr(t2, 0) & vse_ltr(jw, 0)) | (vse_gtr(t2, 0) & vse_gtr(jw, 0));
+    const uint32_t unstable = same_sign & vse_gtr(ak, kpk / 2) & vse_gtr(ak, akp + RISE_Q16) &
+                              vse_gtr(3 * vse_abs(jw), vse_abs(t2));
     const uint32_t sat = rel & (past | unstable);
-    const uint32_t up = rel & near & vse_gt(mu_s, mu);
+    const uint32_t up = rel & near & vse_gtr(mu_s, mu);
     const uint32_t use = sat | up;
-    const uint32_t fast = sat & vse_lt(2 * mu_s, mu);
+    const uint32_t fast = sat & vse_ltr(2 * mu_s, mu);
     int32_t mu1 = vse_sel(use, mu + ((mu_s - mu) / 2), mu);
     mu1 = vse_sel(fast, mu_s, mu1);
 
@@ -469,25 +469,25 @@ uint32_t tfm_vse_mu_update(const tfm_vse_mu_model_t *m, const tfm_vse_config_t *
     const int32_t f_ub = vse_min(vse_mulr(vse_min(afx + err, 4 * fz), inv_c, 24u), c_hat); /* Q16 */
     const uint32_t ratio = ((uint32_t)f_ub << 12) / (uint32_t)c_hat;                   /* Q12, <= 1 */
     const int32_t mu_ub = vse_mulr(mu, (int32_t)ratio, 12u);
-    const uint32_t ub = rel & in->ub_gate & vse_ge(u_lo, U_INFO_Q16) & vse_lt(mu_ub, mu - (VSE_ONE_Q16 / 64));
-    const int32_t mu_ub1 = vse_sel(vse_lt(2 * mu_ub, mu), mu_ub, mu + ((mu_ub - mu) / 2));
+    const uint32_t ub = rel & in->ub_gate & vse_ger(u_lo, U_INFO_Q16) & vse_ltr(mu_ub, mu - (VSE_ONE_Q16 / 64));
+    const int32_t mu_ub1 = vse_sel(vse_ltr(2 * mu_ub, mu), mu_ub, mu + ((mu_ub - mu) / 2));
     mu1 = vse_sel(ub, vse_min(mu1, mu_ub1), mu1);
 
     const int32_t lb = vse_sel(gate, mu_lb, 0);
-    const uint32_t lb_up = vse_gt(lb, mu1 + (VSE_ONE_Q16 / 32));
+    const uint32_t lb_up = vse_gtr(lb, mu1 + (VSE_ONE_Q16 / 32));
     const int32_t mu2 = vse_clamp(vse_max(mu1, lb), MU_MIN_Q16, MU_MAX_Q16);
     const int32_t c_use = conf + ((VSE_ONE_Q16 - conf) / 4);
     const int32_t c_lb = vse_max(conf, conf + ((CONF_LB_Q16 - conf) / 4));
     const int32_t c_dec = conf - ((conf + 511) / 512);
     /* a bound whose interval [mu_lb, mu_ub] is narrow (within a quarter of
      * mu_ub) counts as a sample, a wider one as a bound (toward 0.5) */
-    const uint32_t narrow = vse_le(4 * (mu_ub - vse_min(mu_lb, mu_ub)), mu_ub);
+    const uint32_t narrow = vse_ler(4 * (mu_ub - vse_min(mu_lb, mu_ub)), mu_ub);
     const uint32_t ub_use = ub & narrow;
     const int32_t c1 = vse_sel(use | ub_use, c_use, vse_sel(lb_up | ub, c_lb, c_dec));
     *mu_q16 = mu2;
     *conf_q16 = vse_clamp(c1, 0, VSE_ONE_Q16);
     const uint32_t upd = use | ub | (gate & lb_up);
     return (upd * (uint32_t)TFM_VSE_W_MU_UPDATED) |
-           ((upd & vse_gt(mu_s, m->mu_hi_q16)) * (uint32_t)TFM_VSE_W_MU_ABOVE) |
-           ((upd & vse_lt(mu_s, m->mu_lo_q16)) * (uint32_t)TFM_VSE_W_MU_BELOW);
+           ((upd & vse_gtr(mu_s, m->mu_hi_q16)) * (uint32_t)TFM_VSE_W_MU_ABOVE) |
+           ((upd & vse_ltr(mu_s, m->mu_lo_q16)) * (uint32_t)TFM_VSE_W_MU_BELOW);
 }

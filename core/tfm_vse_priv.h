@@ -53,6 +53,13 @@ static inline uint32_t vse_lt(int32_t a, int32_t b)
 static inline uint32_t vse_gt(int32_t a, int32_t b) { return vse_lt(b, a); }
 static inline uint32_t vse_ge(int32_t a, int32_t b) { return vse_lt(a, b) ^ 1u; }
 static inline uint32_t vse_le(int32_t a, int32_t b) { return vse_lt(b, a) ^ 1u; }
+/** vse_lt .. vse_le where the caller bounds |a - b| < 2^31 (the comment at
+ *  each use names the ranges): the sign of the 32-bit difference, two
+ *  instructions instead of a 64-bit one. */
+static inline uint32_t vse_ltr(int32_t a, int32_t b) { return ((uint32_t)a - (uint32_t)b) >> 31; }
+static inline uint32_t vse_gtr(int32_t a, int32_t b) { return vse_ltr(b, a); }
+static inline uint32_t vse_ger(int32_t a, int32_t b) { return vse_ltr(a, b) ^ 1u; }
+static inline uint32_t vse_ler(int32_t a, int32_t b) { return vse_ltr(b, a) ^ 1u; }
 /** 1 if a < b on unsigned words. */
 static inline uint32_t vse_ult(uint32_t a, uint32_t b)
 {
@@ -119,7 +126,7 @@ static inline int32_t vse_mul(int32_t a, int32_t b, uint32_t n)
 }
 
 /** Linear interpolation on a uniform grid of n points at x (Q16.16 on a
- *  grid step of 2^s raw units, 1 <= s <= 16): x clamped to the grid, the
+ *  grid step of 2^s raw units, 1 <= s <= 14): x clamped to the grid, the
  *  table values raw (any Q format), the result in that format.  Constant
  *  time: one index, two loads, one multiply. */
 static inline int32_t vse_grid(const uint16_t *tab, uint32_t n, int32_t x, uint32_t s)
@@ -130,10 +137,13 @@ static inline int32_t vse_grid(const uint16_t *tab, uint32_t n, int32_t x, uint3
     const uint32_t i = xc >> s;
     const uint32_t one = 1u;
     const uint32_t f_u = xc & ((one << s) - 1u);
-    const int32_t f = (int32_t)f_u;
-    const int32_t y0 = (int32_t)tab[i];
-    const int32_t y1 = (int32_t)tab[i + 1u];
-    return y0 + vse_asr((y1 - y0) * f, s);   /* |y1 - y0| < 2^16, f < 2^16 */
+    const uint32_t y0 = tab[i];
+    const uint32_t y1 = tab[i + 1u];
+    /* y0 + round((y1 - y0) f / 2^s) as (y0 (2^s - f) + y1 f + 2^(s-1)) / 2^s:
+     * the sum is >= 0 and < 2^(s+17) (s <= 14: no wrap); the difference
+     * product wraps modulo 2^32 to the same sum */
+    const uint32_t sum = (y0 << s) + ((y1 - y0) * f_u) + (one << (s - 1u));
+    return (int32_t)(sum >> s);
 }
 
 /** Parse the friction model's tables (tfm_vse_mu.c). fz_static_q12 per
