@@ -351,14 +351,15 @@ bench: bench-core
 
 # ---- benchmarks: vehicle-state estimators (tests/bench/bench_vse.c + bench_vse.sh) ----
 # make bench-vse: instructions per tfm_vse_step on Cortex-M4 (soft and hard
-# float, min / max over the scripted inputs, which must be equal), static
-# stack (goal 256 B), state bytes, host ns -> build/bench/vse.json and a table.
+# float, min / max over the scripted inputs and per slot of the schedule, each
+# slot's min = max), per part of the step, static stack (goal 256 B), state
+# bytes, host ns -> build/bench/vse.json and a table.
 BENCH_VSE := $(BUILD)/host/tests/bench/bench_vse \
     $(BUILD)/m4-soft/tests/bench/bench_vse.elf $(BUILD)/m4-hard/tests/bench/bench_vse.elf
 .PHONY: bench-vse
 bench-vse: deps-target $(ICOUNT_PLUGIN) $(BENCH_VSE)
 	@tests/bench/bench_vse.sh $(BUILD)
-# (not yet part of `make bench`: the step is not constant-time yet, see bench_vse.sh)
+bench: bench-vse
 
 lut: deps-lut
 

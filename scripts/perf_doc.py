@@ -7,7 +7,7 @@
 
 JSON_DIR holds what the benchmarks write (build/bench/ after `make bench`;
 docs/bench/ is the committed copy the committed document was made from):
-foundation.json, core.json, app.json, can.json, xcp.json, secoc.json (tests/bench/*.sh),
+foundation.json, core.json, vse.json, app.json, can.json, xcp.json, secoc.json (tests/bench/*.sh),
 lut_gen.json (lut_gen bench), bench.json (tirefm_bench), sim_*.json
 (tirefm_sim summaries, make bench-sim) and mfsim_tir.json / mfsim_physical.json
 (the same against the Magic Formula truth, make bench-sim-mf).  A missing file gives a section that
@@ -72,6 +72,7 @@ def minmax(a, b):
 
 def section_goals(d):
     core, host, lut, app = d.get("core.json"), d.get("bench.json"), d.get("lut_gen.json"), d.get("app.json")
+    vse = d.get("vse.json")
     rows = []
     if core:
         g = core.get("goals", {})
@@ -87,6 +88,14 @@ def section_goals(d):
                      "<= %s" % num(g.get("stack_bytes")), "core.json"])
         rows.append(["Estimator state `tfm_est_t`, bytes", num(core["state_bytes"]),
                      "<= %s" % num(g.get("state_bytes")), "core.json"])
+    if vse:
+        g = vse.get("goals", {})
+        rows.append(["Cortex-M4 instructions per vehicle-state estimator step `tfm_vse_step` (hard float, worst slot)",
+                     minmax(vse["m4_hard_insns_per_step_min"], vse["m4_hard_insns_per_step_max"]),
+                     "<= %s" % num(g.get("m4_insns_per_step")), "vse.json"])
+        rows.append(["Stack of `tfm_vse_step`, bytes (static bound, soft / hard float)",
+                     "%s / %s" % (num(vse["stack_bytes_static_soft"]), num(vse["stack_bytes_static_hard"])),
+                     "<= %s" % num(g.get("stack_bytes")), "vse.json"])
     if app:
         rows.append(["Cortex-M4 instructions per ECU cycle (hard float, worst; with the 10 ms frames)",
                      "%s; %s" % (num(app["m4_hard_insns_per_cycle"]["max"]),
@@ -153,6 +162,30 @@ def section_core(c):
                    "(> 1: the integer core is ahead). Its agreement with the core over the inputs: %s of the "
                    "largest friction limit."
                    % (num(c["ratio_float32_fpu_over_core"], 2), c.get("float32_peer_agreement", "-")))
+    return "\n".join(out) + "\n"
+
+
+def section_vse(v):
+    if v is None:
+        return missing("vse.json", "make bench-vse")
+    rows = []
+    for abi in ("soft", "hard"):
+        sl = v["m4_%s_insns_per_slot_min_max" % abi]
+        rows.append(["m4-%s" % abi, minmax(v["m4_%s_insns_per_step_min" % abi], v["m4_%s_insns_per_step_max" % abi])]
+                    + [minmax(sl[2 * k], sl[2 * k + 1]) for k in range(len(sl) // 2)]
+                    + [num(v["stack_bytes_static_%s" % abi])])
+    nslots = len(v["m4_hard_insns_per_slot_min_max"]) // 2
+    out = ["`%s` on %s. Instructions per step counted exactly under qemu, min .. max over the inputs, "
+           "overall and per slot of the round-robin schedule (a slot's count may differ from another's, "
+           "never with the inputs); static stack bound from the `-fstack-usage` call graph." % (v["call"], v["inputs"]),
+           "", table(["target", "insns per step"] + ["slot %d" % k for k in range(nslots)] + ["stack B"], rows), ""]
+    parts = v.get("m4_hard_insns_per_part_min_max")
+    if parts:
+        prow = [[name, minmax(mm[0], mm[1])] for name, mm in sorted(parts.items(), key=lambda kv: -kv[1][1])]
+        out += ["Per part of the step (its out-of-line functions, hard float, instructions per step):", "",
+                table(["part", "insns"], prow, "lr"), ""]
+    out.append("State `tfm_vse_t`: %s B. Host: %s ns per step. Same outputs on host and both M4 builds: %s."
+               % (num(v["state_bytes"]), num(v["host_ns_per_step"], 1), num(v["results_match_across_targets"])))
     return "\n".join(out) + "\n"
 
 
@@ -439,7 +472,7 @@ SIM_ORDER = ["sim_dugoff.json", "sim_dugoff_native.json", "sim_gim.json", "sim_t
 
 
 def render(json_dir):
-    names = ["foundation.json", "core.json", "app.json", "can.json", "lut_gen.json", "bench.json",
+    names = ["foundation.json", "core.json", "vse.json", "app.json", "can.json", "lut_gen.json", "bench.json",
              "mfsim_tir.json", "mfsim_physical.json", "mfsim_tir_truth_fed.json", "xcp.json", "secoc.json"]
     d = {n: load(json_dir, n) for n in names}
     sim_files = sorted(n for n in os.listdir(json_dir) if n.startswith("sim_") and n.endswith(".json"))
@@ -461,6 +494,7 @@ def render(json_dir):
     sections = [
         ("Against the goals", lambda: section_goals(d)),
         ("Estimator step (`core.json`, make bench-core)", lambda: section_core(d["core.json"])),
+        ("Vehicle-state estimators (`vse.json`, make bench-vse)", lambda: section_vse(d["vse.json"])),
         ("ECU cycle (`app.json`, make bench-host)", lambda: section_app(d["app.json"])),
         ("XCP slave (`xcp.json`, make bench-xcp)", lambda: section_xcp(d["xcp.json"])),
         ("Security (`secoc.json`, make bench-secoc)", lambda: section_secoc(d["secoc.json"])),

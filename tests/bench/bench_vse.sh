@@ -5,6 +5,8 @@
 #     (tfm_icount plugin, tools/m4_icount), min and max, and min / max per slot
 #     of the 4-step round-robin schedule (core/tfm_vse.c): each slot's count
 #     must be constant over the test vectors (it may differ between slots)
+#   - per part of the step (its out-of-line functions, VSE_PHASE in core/tfm_vse.c,
+#     and tfm_vse_mu_update): min / max instructions per step, hard float
 #   - stack: static worst case of tfm_vse_step (scripts/stack_bound.py,
 #     -fstack-usage + the call graph of the bench ELF), goal <= 256 B
 #   - state RAM: sizeof(tfm_vse_t) on the M4; host ns per step (best of 9)
@@ -24,7 +26,7 @@ if ! "$build/host/$prog" >"$tmp/host.out" 2>"$tmp/host.err"; then
 fi
 host_dig=$(awk '{ print $3 }' "$tmp/host.out")
 host_ns=$(awk '$1 == "host" { print $4 }' "$tmp/host.err")
-declare -A mn mx st slots
+declare -A mn mx st slots parts
 for v in m4-soft m4-hard; do
     elf=$build/$v/$prog.elf
     rep=$tmp/$v.report
@@ -34,6 +36,8 @@ for v in m4-soft m4-hard; do
     fi
     mn[$v]=$(awk '$1 == "window_total" { print $2 }' "$rep")
     mx[$v]=$(awk '$1 == "window_total" { print $3 }' "$rep")
+    # the parts: window_func NAME INSN_MIN INSN_MAX ... in the order of the step
+    parts[$v]=$(awk '$1 == "window_func" { printf "%s%s %s %s", (n++ ? " " : ""), $2, $3, $4 }' "$rep")
     # per slot of the schedule (step k is slot k mod 4, the bench starts at a reset): min max
     slots[$v]=$(awk '{ s = (NR - 1) % 4; if (!(s in lo) || $1 < lo[s]) lo[s] = $1; if ($1 > hi[s]) hi[s] = $1 }
                      END { for (s = 0; s < 4; s++) printf "%s%d %d", (s ? " " : ""), lo[s], hi[s] }' "$tmp/$v.win")
@@ -63,6 +67,7 @@ cat >"$out/vse.json" <<JSON
   "m4_hard_insns_per_step_max": ${mx[m4-hard]},
   "m4_soft_insns_per_slot_min_max": [$(echo "${slots[m4-soft]}" | tr ' ' ',')],
   "m4_hard_insns_per_slot_min_max": [$(echo "${slots[m4-hard]}" | tr ' ' ',')],
+  "m4_hard_insns_per_part_min_max": {$(echo "${parts[m4-hard]}" | awk '{ for (i = 1; i <= NF; i += 3) printf "%s\"%s\": [%s, %s]", (i > 1 ? ", " : ""), $i, $(i + 1), $(i + 2) }')},
   "stack_bytes_static_soft": ${st[m4-soft]},
   "stack_bytes_static_hard": ${st[m4-hard]},
   "state_bytes": ${state:-0},
@@ -82,6 +87,7 @@ for v in m4-soft m4-hard; do
     read -r -a sl <<<"${slots[$v]}"
     printf '%-10s slot0 %s %s  slot1 %s %s  slot2 %s %s  slot3 %s %s\n' "$v" "${sl[@]}"
 done
+printf 'per part (m4-hard, min max): %s\n' "$(echo "${parts[m4-hard]}" | awk '{ for (i = 1; i <= NF; i += 3) printf "%s%s %s %s", (i > 1 ? ", " : ""), $i, $(i + 1), $(i + 2) }')"
 printf 'state %s B; host %s ns/step; goals <= 1500 insns/step, stack <= 256 B -> %s\n' "${state:-?}" "${host_ns:-?}" "$out/vse.json"
 } | tee "$out/vse.txt"
 exit $fail
