@@ -345,6 +345,7 @@ static inline void wheel_load(tfm_vse_wheel_state_t *s, const tfm_vse_input_t *i
     const int32_t fz_m = vse_clamp(fz_m_raw, 0, TFM_VSE_FZ_MAX_Q12);
     const uint32_t hint = bit(in->valid, 12u + w);
     const int32_t fz_in = vse_clamp(in->fz_q12[w], 0, TFM_VSE_FZ_MAX_Q12);
+    /* ranges of the vse_*r comparisons: loads 0..2^27, twice < 2^28 */
     const uint32_t near = vse_ger(fz_in * 2, fz_m) & vse_ler(fz_in, fz_m + (fz_m / 2));
     const uint32_t use_hint = hint & near;
     s->fz_q12 = vse_sel(use_hint, fz_in, fz_m);
@@ -389,6 +390,7 @@ static inline void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_
     const int32_t om = vse_sel(om_valid, vse_clamp(in->omega_q16[w], 0, TFM_VSE_OMEGA_MAX_Q16), 0);
 
     /* dropout: no wheel loses 7/8 of > 20 rad/s in 1 ms (> 17,000 rad/s^2) */
+    /* speeds 0..600 rad/s < 2^26, om * 8 < 2^29 */
     const uint32_t drop = vse_gtr(s->omega_prev_q16, OMEGA_DROP_MIN_Q16) & vse_ltr(om * 8, s->omega_prev_q16);
     s->same_count = vse_usel(vse_eq(om, s->omega_prev_q16), cnt_inc(s->same_count), 0u);
     s->omega_prev_q16 = om;
@@ -436,6 +438,7 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
 {
     const uint32_t ax_valid = bit(wk->plausible, WK_AX_VALID);
     const int32_t ax = input_ax(est, wk, ax_valid);
+    /* |drive sum| < 2^26, brake sum < 2^27 */
     const uint32_t drive = vse_gtr(wk->t_drive_sum_q12, wk->t_brake_sum_q12 + (T_DRIVE_ON_Q12 / 4));
 
     /* the selected wheel: braking the fastest (the second fastest when the
@@ -455,6 +458,7 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
         vnd = vse_max(vnd, vse_sel((est->driven_mask >> w) & 1u, -1, vh));
     }
     const uint32_t any = vse_nz(wk->plausible & 0xFu);
+    /* CG speeds -1..100 m/s (< 2^23) */
     const uint32_t lone = vse_ger(vmax2, 0) & vse_gtr(vmax - vmax2, 32768 + vse_mulr(vmax2, 1966, 16u));
     const int32_t v_brake = vse_sel(lone, vmax2, vmax);
     const int32_t v_drive = vse_sel(vse_ger(vnd, 0), vnd, vmin);
@@ -474,6 +478,7 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
     const uint32_t hold = all_slip & vse_ult(est->all_slip_count, ALL_SLIP_MAX + 1u);
     /* standstill: every plausible wheel below 0.3 m/s for 300 steps bounds
      * the reference to the fastest wheel + 0.3 m/s (no extrapolation runs away) */
+    /* vmax -1..100 m/s */
     est->still_count = vse_usel(any & vse_ltr(vmax, STILL_Q16), cnt_inc(est->still_count), 0u);
     const int32_t slow_side = vse_sel(hold, 0, slow);
     const int32_t lo = v_pred - vse_sel(drive, fast, slow_side);
@@ -505,6 +510,7 @@ static void wheel_out(const tfm_vse_t *est, uint32_t w, const vse_work_t *wk, tf
     const int32_t slip = vse_clamp(vse_mulr(wk->v_q16[w] - out->v_ref_q16, est->inv_v_q16, 16u),
                                    -VSE_ONE_Q16, 4 * VSE_ONE_Q16);
     o->slip_q16 = vse_sel(ok, slip, 0);
+    /* speeds 0..100 m/s */
     const uint32_t moving = vse_gtr(wk->v_q16[w], V_MIN_Q16) & vse_gtr(out->v_ref_q16, V_MIN_Q16);
     o->status = s->fz_status | (s->faults & ((uint32_t)TFM_VSE_W_SPEED_FAULT | (uint32_t)TFM_VSE_W_BRAKE_FAULT)) |
                 (((ok & moving) ^ 1u) * (uint32_t)TFM_VSE_W_FX_INVALID) |
@@ -575,6 +581,7 @@ VSE_PHASE static void wheel_slot(tfm_vse_t *est, const tfm_vse_input_t *in, cons
     const uint32_t ok = (wk->plausible >> w) & 1u;
     const int32_t med = median4(wk->v_q16);
     const int32_t dev_max = 6554 + vse_mulr(med, 1311, 16u);
+    /* speeds 0..100 m/s, om 0..2^26 */
     const uint32_t stuck = ok & vse_ult(STUCK_STEPS - 1u, s->same_count) & vse_gtr(om, 0) & vse_gtr(med, V_MU_Q16) &
                            vse_gtr(vse_abs(wk->v_q16[w] - med), dev_max);
     s->faults |= stuck * (uint32_t)TFM_VSE_W_SPEED_FAULT;
@@ -663,6 +670,7 @@ static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vs
     est->a1_q16 += vse_asr(wk->ax_raw_q16 - est->a1_q16, n);
     est->a2_q16 += vse_asr(est->a1_q16 - est->a2_q16, n);
     const int32_t yaw = vse_sel(bit(in->valid, IN_YAW_BIT), vse_abs(wk->yaw_q16), INT32_MAX);
+    /* pressure 0..30000 kPa (< 2^31) against 500 kPa; torque sums < 2^27; speeds, |yaw| <= 10 rad/s or INT32_MAX against 3277 */
     const uint32_t mc_on = vse_gtr(wk->mc_q16, MC_OFF_Q16);
     const uint32_t unloaded = vse_ltr(wk->t_brake_sum_q12, T_BRAKE_ON_Q12 / 4) & (mc_on ^ 1u) &
                               vse_ltr(vse_abs(wk->t_drive_sum_q12), T_DRIVE_ON_Q12 / 4);
@@ -677,6 +685,7 @@ static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vs
     const uint32_t learn = free_roll & (vse_nz(slot) ^ 1u);
     est->ax_bias_q16 = vse_clamp(est->ax_bias_q16 + vse_sel(learn, db, 0), -BIAS_MAX_Q16, BIAS_MAX_Q16);
     out->ax_bias_q16 = est->ax_bias_q16;
+    /* |bias| <= 2 m/s^2 */
     out->status |= (vse_gtr(vse_abs(est->ax_bias_q16), BIAS_FLAG_Q16) * (uint32_t)TFM_VSE_V_AX_BIAS) |
                    (free_roll * (uint32_t)TFM_VSE_V_FREE_ROLL);
     return free_roll;
@@ -698,6 +707,7 @@ VSE_PHASE static void lateral(tfm_vse_t *est, const tfm_vse_input_t *in, const v
     const int32_t corr = vse_mulr(wgt, vse_clamp(vy_ss - vy, -VSE_SPEED_MAX_Q16 * 2, VSE_SPEED_MAX_Q16 * 2), 14u);
     const int32_t dvy = (ay - vse_mulr(yaw, v, 16u)) + corr;                  /* / 0.25 s */
     int32_t vy_new = est->vy_q24 + vse_mulr(dvy, DT_Q24_PER_Q16, 24u);
+    /* v 0..100 m/s */
     vy_new = vse_sel(vse_gtr(v, V_MIN_Q16), vy_new, 0);
     est->vy_q24 = vse_clamp(vy_new, -VSE_SPEED_MAX_Q16 * 256, VSE_SPEED_MAX_Q16 * 256);
     out->vy_q16 = vse_asr(est->vy_q24, 8u);

@@ -423,6 +423,7 @@ uint32_t tfm_vse_mu_update(const tfm_vse_mu_model_t *m, const tfm_vse_config_t *
     const int32_t mu_lb = vse_grid(m->mu_of_peak_q14[a], TFM_VSE_MU_GRID, f_lb, 12u) * 4;
 
     const uint32_t gate = in->gate & 1u;
+    /* ranges of the vse_*r comparisons: forces 0..2^29 (2 Fz), slips 0..2^17, mu 0..2^18, |t2|, |jw| <= 2^29 (3 |jw| < 2^31) */
     const uint32_t rel = gate & vse_ler(vse_min(err, INT32_MAX / 2) * 2, afx);
     const uint32_t past = vse_gtr(ak, kpk + (kpk / 4) + PAST_ABS_Q16);
     const uint32_t near = vse_ger(ak, kpk - (kpk / 8));
