@@ -17,6 +17,10 @@
  *      at the force's instant, the stuck-signal and brake-pressure checks,
  *      the friction update (tfm_vse_mu.c) and the radius adaptation; slot 0
  *      also the accelerometer-bias update.
+ * Parts (out-of-line functions, VSE_PHASE, in this order; make bench-vse
+ * counts each): inputs (with the four loads), wheels_fast, vehicle (the
+ * reference, the wheels' held outputs, free rolling), wheel_slot,
+ * tfm_vse_mu_update, wheel_slot_end, lateral.
  *
  * Equations (tfm_vse.h names the methods and their sources):
  *  wheel speed at the CG:  v_i = Omega_i r_i (1 + delta^2/2 front) + r_yaw y_i
