@@ -350,7 +350,7 @@ static inline void wheel_load(tfm_vse_wheel_state_t *s, const tfm_vse_input_t *i
     const uint32_t hint = bit(in->valid, 12u + w);
     const int32_t fz_in = vse_clamp(in->fz_q12[w], 0, TFM_VSE_FZ_MAX_Q12);
     /* ranges of the vse_*r comparisons: loads 0..2^27, twice < 2^28 */
-    const uint32_t near = vse_ger(fz_in * 2, fz_m) & vse_ler(fz_in, fz_m + (fz_m / 2));
+    const uint32_t near = vse_ger(fz_in * 2, fz_m) & vse_ler(fz_in, fz_m + (int32_t)((uint32_t)fz_m >> 1));
     const uint32_t use_hint = hint & near;
     s->fz_q12 = vse_sel(use_hint, fz_in, fz_m);
     s->fz_status = (use_hint * (uint32_t)TFM_VSE_W_FZ_INPUT) | ((hint & (near ^ 1u)) * (uint32_t)TFM_VSE_W_FZ_REJECTED);
@@ -415,8 +415,10 @@ static inline void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_
 
     /* two first-order stages of tau = 2^n ms on Omega and on the net torque
      * (until the reference starts they sit at the input: no start transient) */
-    s->w1_q16 = vse_sel(est->started, s->w1_q16, om);
-    s->w2_q16 = vse_sel(est->started, s->w2_q16, om);
+    const uint32_t keep = 0u - est->started;           /* all ones once started, else 0 */
+    const uint32_t om_u = (uint32_t)om;
+    s->w1_q16 = (int32_t)(om_u + (((uint32_t)s->w1_q16 - om_u) & keep));
+    s->w2_q16 = (int32_t)(om_u + (((uint32_t)s->w2_q16 - om_u) & keep));
     s->w1_q16 += vse_asr(om - s->w1_q16, n);          /* 0 .. 600 rad/s */
     s->w2_q16 += vse_asr(s->w1_q16 - s->w2_q16, n);
     s->t1_q12 += vse_asr(t_net - s->t1_q12, n);       /* |.| <= T_MAX */
@@ -729,7 +731,7 @@ VSE_PHASE static void vehicle(tfm_vse_t *est, const tfm_vse_input_t *in, vse_wor
     int32_t vsum = 0;
     for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
         wheel_out(est, w, wk, out);
-        vsum += wk->v_q16[w] / 4;
+        vsum += (int32_t)((uint32_t)wk->v_q16[w] >> 2);   /* v >= 0: its quarter by a shift */
     }
     est->vmean_q16 = vsum;
     (void)free_rolling(est, in, wk, out, slot, started_before);
