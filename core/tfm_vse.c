@@ -305,6 +305,14 @@ tfm_vse_status_t tfm_vse_recalibrate(tfm_vse_t *est, const tfm_blob_t *blob, con
 #else
 #define VSE_PHASE
 #endif
+/* VSE_WHEEL: a wheel's part inlined at each of its four calls in a phase
+ * (the wheel index then a constant: fixed offsets and input bits, about
+ * 100 instructions less per step than the loop; the code is four copies). */
+#if defined(__GNUC__)
+#define VSE_WHEEL __attribute__((always_inline))
+#else
+#define VSE_WHEEL
+#endif
 
 /* Per-step values passed between the parts. */
 typedef struct {
@@ -386,7 +394,7 @@ VSE_PHASE static void inputs(tfm_vse_t *est, const tfm_vse_input_t *in, vse_work
 
 /* Every step, each wheel: plausibility counters, the torque's delay line,
  * the two filter stages on Omega and the net torque, and the CG speed. */
-static inline void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vse_work_t *wk)
+VSE_WHEEL static inline void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_t w, vse_work_t *wk)
 {
     tfm_vse_wheel_state_t *s = &est->w[w];
     const uint32_t n = est->cfg.filter_shift;
@@ -434,9 +442,30 @@ static inline void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *in, uint32_
 /* Every step: wheel_fast of the four wheels. */
 VSE_PHASE static void wheels_fast(tfm_vse_t *est, const tfm_vse_input_t *in, vse_work_t *wk)
 {
-    for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
-        wheel_fast(est, in, w, wk);
-    }
+    /* unrolled: the wheel's offsets and input bits are constants */
+    wheel_fast(est, in, 0u, wk);
+    wheel_fast(est, in, 1u, wk);
+    wheel_fast(est, in, 2u, wk);
+    wheel_fast(est, in, 3u, wk);
+}
+
+/* The reference's selection over the wheels (implausible wheels left out:
+ * neutral values): fastest, second fastest, slowest, fastest non-driven. */
+typedef struct {
+    int32_t vmax;
+    int32_t vmax2;
+    int32_t vmin;
+    int32_t vnd;
+} vse_sel_t;
+
+VSE_WHEEL static inline void select_wheel(const tfm_vse_t *est, const vse_work_t *wk, uint32_t w, vse_sel_t *sl)
+{
+    const uint32_t ok = (wk->plausible >> w) & 1u;
+    const int32_t vh = vse_sel(ok, wk->v_q16[w], -1);
+    sl->vmax2 = vse_max(sl->vmax2, vse_min(sl->vmax, vh));
+    sl->vmax = vse_max(sl->vmax, vh);
+    sl->vmin = vse_min(sl->vmin, vse_sel(ok, wk->v_q16[w], VSE_SPEED_MAX_Q16));
+    sl->vnd = vse_max(sl->vnd, vse_sel((est->driven_mask >> w) & 1u, -1, vh));
 }
 
 /* Reference speed and its reciprocal (every step). */
@@ -451,18 +480,15 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
      * fastest leads it by > 0.5 m/s + 3 %: one wheel alone faster than the
      * car is a sensor error); driving the fastest non-driven wheel (2WD) or
      * the slowest (4WD); implausible wheels left out (neutral values) */
-    int32_t vmax = -1;
-    int32_t vmax2 = -1;
-    int32_t vmin = VSE_SPEED_MAX_Q16;
-    int32_t vnd = -1;
-    for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
-        const uint32_t ok = (wk->plausible >> w) & 1u;
-        const int32_t vh = vse_sel(ok, wk->v_q16[w], -1);
-        vmax2 = vse_max(vmax2, vse_min(vmax, vh));
-        vmax = vse_max(vmax, vh);
-        vmin = vse_min(vmin, vse_sel(ok, wk->v_q16[w], VSE_SPEED_MAX_Q16));
-        vnd = vse_max(vnd, vse_sel((est->driven_mask >> w) & 1u, -1, vh));
-    }
+    vse_sel_t sl = {-1, -1, VSE_SPEED_MAX_Q16, -1};
+    select_wheel(est, wk, 0u, &sl);
+    select_wheel(est, wk, 1u, &sl);
+    select_wheel(est, wk, 2u, &sl);
+    select_wheel(est, wk, 3u, &sl);
+    const int32_t vmax = sl.vmax;
+    const int32_t vmax2 = sl.vmax2;
+    const int32_t vmin = sl.vmin;
+    const int32_t vnd = sl.vnd;
     const uint32_t any = vse_nz(wk->plausible & 0xFu);
     /* CG speeds -1..100 m/s (< 2^23) */
     const uint32_t lone = vse_ger(vmax2, 0) & vse_gtr(vmax - vmax2, 32768 + vse_mulr(vmax2, 1966, 16u));
@@ -508,7 +534,7 @@ static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
 
 /* Every step, each wheel: the slip against the reference and the held
  * outputs of the slot work. */
-static void wheel_out(const tfm_vse_t *est, uint32_t w, const vse_work_t *wk, tfm_vse_output_t *out)
+VSE_WHEEL static inline void wheel_out(const tfm_vse_t *est, uint32_t w, const vse_work_t *wk, tfm_vse_output_t *out)
 {
     const tfm_vse_wheel_state_t *s = &est->w[w];
     tfm_vse_wheel_out_t *o = &out->wheel[w];
@@ -728,9 +754,12 @@ VSE_PHASE static void vehicle(tfm_vse_t *est, const tfm_vse_input_t *in, vse_wor
     const uint32_t slot = est->tick & (TFM_VSE_SLOTS - 1u);
     const uint32_t started_before = est->started;
     reference(est, wk, out);
+    wheel_out(est, 0u, wk, out);
+    wheel_out(est, 1u, wk, out);
+    wheel_out(est, 2u, wk, out);
+    wheel_out(est, 3u, wk, out);
     int32_t vsum = 0;
     for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
-        wheel_out(est, w, wk, out);
         vsum += (int32_t)((uint32_t)wk->v_q16[w] >> 2);   /* v >= 0: its quarter by a shift */
     }
     est->vmean_q16 = vsum;
