@@ -425,8 +425,10 @@ VSE_WHEEL static inline void wheel_fast(tfm_vse_t *est, const tfm_vse_input_t *i
      * (until the reference starts they sit at the input: no start transient) */
     const uint32_t keep = 0u - est->started;           /* all ones once started, else 0 */
     const uint32_t om_u = (uint32_t)om;
-    s->w1_q16 = (int32_t)(om_u + (((uint32_t)s->w1_q16 - om_u) & keep));
-    s->w2_q16 = (int32_t)(om_u + (((uint32_t)s->w2_q16 - om_u) & keep));
+    const uint32_t w1 = om_u + (((uint32_t)s->w1_q16 - om_u) & keep);
+    const uint32_t w2 = om_u + (((uint32_t)s->w2_q16 - om_u) & keep);
+    s->w1_q16 = (int32_t)w1;
+    s->w2_q16 = (int32_t)w2;
     s->w1_q16 += vse_asr(om - s->w1_q16, n);          /* 0 .. 600 rad/s */
     s->w2_q16 += vse_asr(s->w1_q16 - s->w2_q16, n);
     s->t1_q12 += vse_asr(t_net - s->t1_q12, n);       /* |.| <= T_MAX */

@@ -143,7 +143,8 @@ static inline int32_t vse_grid(const uint16_t *tab, uint32_t n, int32_t x, uint3
      * the sum is >= 0 and < 2^(s+17) (s <= 14: no wrap); the difference
      * product wraps modulo 2^32 to the same sum */
     const uint32_t sum = (y0 << s) + ((y1 - y0) * f_u) + (one << (s - 1u));
-    return (int32_t)(sum >> s);
+    const uint32_t q = sum >> s;
+    return (int32_t)q;
 }
 
 /** Parse the friction model's tables (tfm_vse_mu.c). fz_static_q12 per
