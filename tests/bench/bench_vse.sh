@@ -52,7 +52,7 @@ for v in m4-soft m4-hard; do
         echo "bench-vse: digest of $v ($dig) differs from the host's ($host_dig)"; fail=1
     fi
     st[$v]=$(scripts/stack_bound.py --elf "$elf" --su-dir "$build/$v/core" --root tfm_vse_step --bound 256 \
-                 | awk '/worst case/ { print $5; exit }')
+                 | awk '/worst case/ && !f { print $5; f = 1 }')
     [ -n "${st[$v]}" ] || { echo "bench-vse: static stack of $v failed (over 256 B?)"; fail=1; st[$v]=0; }
 done
 state=$(sed -n 's/.*state_bytes \([0-9]*\).*/\1/p' "$tmp/m4-hard.out")
