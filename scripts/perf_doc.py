@@ -7,7 +7,8 @@
 
 JSON_DIR holds what the benchmarks write (build/bench/ after `make bench`;
 docs/bench/ is the committed copy the committed document was made from):
-foundation.json, core.json, vse.json, app.json, can.json, xcp.json, secoc.json (tests/bench/*.sh),
+foundation.json, core.json, vse.json, app.json, can.json, xcp.json, secoc.json, sig_peer.json
+(tests/bench/*.sh),
 lut_gen.json (lut_gen bench), bench.json (tirefm_bench), sim_*.json
 (tirefm_sim summaries, make bench-sim) and mfsim_tir.json / mfsim_physical.json
 (the same against the Magic Formula truth, make bench-sim-mf).  A missing file gives a section that
@@ -165,7 +166,7 @@ def section_core(c):
     return "\n".join(out) + "\n"
 
 
-def section_vse(v):
+def section_vse_cost(v):
     if v is None:
         return missing("vse.json", "make bench-vse")
     rows = []
@@ -260,6 +261,28 @@ def section_secoc(x):
               num(x["m4_soft_worst_secoc_cycle_percent_of_budget"], 1),
               num(x["m4_hard_worst_secoc_cycle_percent_of_budget"], 1), x["host"],
               num(x["results_match_across_targets"]))]
+    return "\n".join(out) + "\n"
+
+
+def section_sig_peer(x):
+    if x is None:
+        return missing("sig_peer.json", "make bench-sig-peer (tests/bench/bench_sig_peer.sh)")
+    own = x["own_ed25519_m4_hard"] or {}
+    rows = [["SHA-256 of the %s-byte built-in calibration" % num(x["blob_bytes"]), num(x["m4_insns_sha256_blob"]), "1"],
+            ["ECDSA P-256 verification, one call", num(x["m4_insns_verify_whole"]), "1"],
+            ["the same, restartable at the smallest budget (max_ops 1)",
+             num(x["m4_insns_verify_restartable_total"]), num(x["m4_insns_verify_restartable_steps"])],
+            ["own Ed25519 verification (bench-secoc, same run)", num(own.get("ed25519_total")),
+             num(own.get("ed25519_steps"))]]
+    out = ["Peer: %s, on %s. Instructions per signature check of the built-in calibration "
+           "(qemu, exact)." % (x["peer"], x["target"]), "",
+           table(["work", "instructions", "calls"], rows), "",
+           "The largest step Mbed TLS cannot interrupt is %s instructions, %s %% of the 1 ms period at 168 MHz "
+           "(the ECU's own verifier: at most %s per step); it needs a %s-byte arena for its bignums and %s bytes "
+           "of code. A cooperative 1 ms task cannot run it beside the cycle, hence the ECU's own stepped "
+           "verifier (docs/SECURITY.md)."
+           % (num(x["m4_insns_largest_uninterruptible_step"]), num(x["largest_step_percent_of_budget"], 1),
+              num(own.get("ed25519_step_max")), num(x["arena_peak_bytes"]), num(x["code_bytes"]))]
     return "\n".join(out) + "\n"
 
 
@@ -425,6 +448,42 @@ def section_sim(sims):
     return "\n".join(out) + "\n"
 
 
+def section_vse(tir):
+    """The vehicle-state estimators against the issue's goals (make bench-sim-mf, tables from the .tir,
+    mode estimated; the truth-fed run of the same scenario beside it)."""
+    if tir is None:
+        return missing("mfsim_tir.json", "make bench-sim-mf")
+
+    def wheels(v, digits=0):
+        if v is None:
+            return "-"
+        if all(x == -1.0 for x in v):
+            return "-"
+        return " / ".join("never" if x == -2.0 else ("-" if x == -1.0 else num(x, digits)) for x in v)
+
+    def opt(x, digits):
+        return "-" if x is None or x < 0 else num(x, digits)
+
+    rows = []
+    for s in tir["scenarios"]:
+        rows.append([s["name"], opt(s.get("adhesion_utilisation"), 3), opt(s.get("adhesion_utilisation_truth_fed"), 3),
+                     wheels(s.get("mu_step_detect_ms")), wheels(s.get("mu_brake_detect_ms")),
+                     opt(s.get("mu_min_ratio_confident"), 3), opt(s.get("mu_class_error"), 3),
+                     opt(s.get("v_ref_goal_ratio"), 3), opt(s.get("fz_max_error_pct"), 1),
+                     num(1000.0 * s["max_lock_time_s"], 0), num(s["yaw_rate_dev_max_rps"], 3)])
+    out = ["What the ECU estimates without the truth on the bus (mode estimated, the same runs as above, tables (a)). "
+           "eps: adhesion utilisation z_AL / k_M (UN R13-H Annex 6; goal >= 0.90 dry and wet, >= 0.85 ice, within "
+           "0.02 of the truth-fed run, tf); step ms: from a wheel reaching a new surface until |mu_hat - mu| <= 0.1 "
+           "for good (goal 150 ms dry -> ice, 400 ms ice -> dry), brake ms: the same from the brake onset (split-mu "
+           "goal 300 ms), FL / FR / RL / RR, never = not settled by the end; low: min mu_hat / mu while the "
+           "confidence >= 0.5 (goal >= 0.8); class: share of braking samples misclassified above / below mu 0.8 "
+           "(gentle braking goal < 0.2); v_ref: max error / its goal (<= 1); Fz: max load error, % of static "
+           "(goal 5); lock: longest wheel lock (goal 150 ms); yaw: max yaw-rate deviation (split-mu goal 0.22).", "",
+           table(["scenario", "eps", "eps tf", "step ms", "brake ms", "low", "class", "v_ref", "Fz %", "lock ms",
+                  "yaw rad/s"], rows, "l" + "r" * 10)]
+    return "\n".join(out) + "\n"
+
+
 def section_mf_sim(tir, phys, tir_tf=None):
     """Closed loop against the Magic Formula truth (make bench-sim-mf): tables from the .tir, and the built-in;
     tir_tf: the same as tir with the truth on the bus (--mode truth-fed), when present."""
@@ -473,7 +532,8 @@ SIM_ORDER = ["sim_dugoff.json", "sim_dugoff_native.json", "sim_gim.json", "sim_t
 
 def render(json_dir):
     names = ["foundation.json", "core.json", "vse.json", "app.json", "can.json", "lut_gen.json", "bench.json",
-             "mfsim_tir.json", "mfsim_physical.json", "mfsim_tir_truth_fed.json", "xcp.json", "secoc.json"]
+             "mfsim_tir.json", "mfsim_physical.json", "mfsim_tir_truth_fed.json", "xcp.json", "secoc.json",
+             "sig_peer.json"]
     d = {n: load(json_dir, n) for n in names}
     sim_files = sorted(n for n in os.listdir(json_dir) if n.startswith("sim_") and n.endswith(".json"))
     sim_files.sort(key=lambda n: (SIM_ORDER.index(n) if n in SIM_ORDER else len(SIM_ORDER), n))
@@ -494,10 +554,12 @@ def render(json_dir):
     sections = [
         ("Against the goals", lambda: section_goals(d)),
         ("Estimator step (`core.json`, make bench-core)", lambda: section_core(d["core.json"])),
-        ("Vehicle-state estimators (`vse.json`, make bench-vse)", lambda: section_vse(d["vse.json"])),
+        ("Vehicle-state estimators, cost (`vse.json`, make bench-vse)", lambda: section_vse_cost(d["vse.json"])),
         ("ECU cycle (`app.json`, make bench-host)", lambda: section_app(d["app.json"])),
         ("XCP slave (`xcp.json`, make bench-xcp)", lambda: section_xcp(d["xcp.json"])),
         ("Security (`secoc.json`, make bench-secoc)", lambda: section_secoc(d["secoc.json"])),
+        ("Signature check against a well-kept verifier (`sig_peer.json`, make bench-sig-peer)",
+         lambda: section_sig_peer(d["sig_peer.json"])),
         ("Table lookup (`foundation.json`, make bench-foundation)",
          lambda: section_foundation(d["foundation.json"])),
         ("CAN codec (`can.json`, make bench-can)", lambda: section_can(d["can.json"])),
@@ -506,6 +568,8 @@ def render(json_dir):
         ("Closed loop and estimator accuracy (`sim_*.json`, make bench-sim)", lambda: section_sim(sims)),
         ("Against a Magic Formula truth (`mfsim_*.json`, make bench-sim-mf)",
          lambda: section_mf_sim(d["mfsim_tir.json"], d["mfsim_physical.json"], d["mfsim_tir_truth_fed.json"])),
+        ("Estimation of speed, loads and friction (`mfsim_tir.json`, make bench-sim-mf)",
+         lambda: section_vse(d["mfsim_tir.json"])),
     ]
     for title, body in sections:
         parts += ["## " + title, "", body()]
