@@ -563,22 +563,21 @@ test-reliability: test-stack test-coverage
 STACK_ELF   := $(BUILD)/m4-soft/tests/target/vec_firmware.elf
 STACK_BOUND := 512
 STACK_BOUND_EST := 256
-# STACK_WAIVE: roots measured over their bound (open items, README Known limits).
-# The SecOC receive path (tfm_app_receive -> tfm_can_secoc_receive -> tfm_cmac ->
-# the bitsliced AES) and the signed-calibration check (tfm_cal_check_step ->
-# tfm_ed25519_verify_step / SHA-512) keep their scratch in caller-owned state
-# (tfm_can_secoc_t, tfm_ed25519_verify_t, tfm_sha512_t, tfm_cal_check_t): within
-# their bounds, no waiver (the signature check alone: STACK_XCP_SIG below).
-# tfm_xcp_background: the vehicle-state estimators' slice of a page switch
-# (tfm_app_background -> tfm_vse_init -> tfm_vse_mu_parse: three table records,
-# 528 bytes of its own) is 844 bytes, 76 over its 768 (open item of core/tfm_vse_mu.c)
-STACK_WAIVE := tfm_xcp_background=844
-# the XCP page switch's background work (tfm_xcp_background: tfm_est_calibrate
-# builds the new table set on the stack), after the cycle, outside its bound
+# STACK_WAIVE: roots measured over their bound (open items, README Known limits),
+# as ROOT=BYTES; none today. The SecOC receive path (tfm_app_receive ->
+# tfm_can_secoc_receive -> tfm_cmac -> the bitsliced AES) and the signed-calibration
+# check (tfm_cal_check_step -> tfm_ed25519_verify_step / SHA-512) keep their scratch
+# in caller-owned state (tfm_can_secoc_t, tfm_ed25519_verify_t, tfm_sha512_t,
+# tfm_cal_check_t); tfm_est_calibrate parses into the standby table set; the
+# estimators' slice of a page switch (tfm_app_background -> tfm_vse_init ->
+# tfm_vse_mu_parse) builds its grids out of line (grid_peaks, grid_curves).
+STACK_WAIVE :=
+# the XCP page switch's background work (tfm_xcp_background: the page check, the
+# tables' parse, the estimators' grids), after the cycle, outside its bound
 STACK_XCP_ELF := $(BUILD)/m4-soft/tests/target/vec_xcp.elf
 STACK_BOUND_XCP_BG := 768
-# the same root without the estimators' slice (the only waived path): the page
-# check (signature, hash, ranges) and tfm_est_calibrate within 768 B, no waiver
+# the same root without the estimators' slice: the page check (signature, hash,
+# ranges) and tfm_est_calibrate alone, its own figure in stack_xcp_signature.json
 STACK_XCP_SIG := --not-called tfm_app_background
 test-stack: deps-target $(STACK_ELF) $(STACK_XCP_ELF) $(M4_LIBS)
 	@scripts/stack_bound.py --self-test

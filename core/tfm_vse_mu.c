@@ -145,69 +145,100 @@ static int32_t curve_pre(const vse_tab_t *t, const tfm_prelookup_t *pl, const tf
  * mu grid, the inverse mu(P) on the |Fx|/Fz grid (piecewise linear between
  * the mu grid points: P is increasing), the curve's decline past the peak
  * on the |kappa| grid, and the load sensitivity of P. */
+/* Out of line (GCC, clang): the grids' scratch (peak[], the prelookups) and
+ * tfm_vse_mu_parse's three table views never on the stack all together, so
+ * the calibration switch's background slice stays within its stack bound
+ * (Makefile, test-stack). */
+#if defined(__GNUC__)
+#define VSE_MU_OUT_OF_LINE __attribute__((noinline))
+#else
+#define VSE_MU_OUT_OF_LINE
+#endif
+
+/* Axle a's peak grids: peak mu and its slip over the road-friction grid, and
+ * their inverse mu(P). */
+VSE_MU_OUT_OF_LINE static void grid_peaks(tfm_vse_mu_model_t *m, const vse_tab_t *tp, const vse_tab_t *ts,
+                                          uint32_t a, int32_t fz, int32_t p_nom_q16)
+{
+    int32_t peak[TFM_VSE_MU_GRID];
+    m->fz_ref_q12[a] = fz;
+    /* fz and p are fixed over the mu grid: their prelookups once (the
+     * init's cost is that of a background slice of a calibration switch) */
+    tfm_prelookup_t pl_p;
+    tfm_prelookup_t pp_p;
+    tfm_prelookup_t pl_s;
+    tfm_prelookup_t pp_s;
+    pre_load_p(tp, fz, p_nom_q16, &pl_p, &pp_p);
+    pre_load_p(ts, fz, p_nom_q16, &pl_s, &pp_s);
+    for (uint32_t i = 0u; i < TFM_VSE_MU_GRID; i++) {
+        const int32_t mu = (int32_t)i * GRID_STEP_Q16;
+        peak[i] = scalar_mu_pre(tp, &pl_p, &pp_p, mu);
+        m->peak_q14[a][i] = (uint16_t)tfm_clamp_s32(peak[i] / 4, 0, 65535);
+        const int32_t sp = scalar_mu_pre(ts, &pl_s, &pp_s, tfm_max_s32(mu, m->mu_lo_q16 / 4));
+        m->slip_peak_q16[a][i] = (uint16_t)tfm_clamp_s32(sp, 0, 65535);
+    }
+    /* mu(P): P is increasing over the grid; for f beyond the last point
+     * extrapolate on the last interval */
+    for (uint32_t i = 0u; i < TFM_VSE_MU_GRID; i++) {
+        const int32_t f = (int32_t)i * GRID_STEP_Q16;
+        uint32_t j = 0u; /* the interval of f: the count of grid points below it (P increasing) */
+        for (uint32_t jj = 1u; jj < (TFM_VSE_MU_GRID - 1u); jj++) {
+            j += (peak[jj] < f) ? 1u : 0u;
+        }
+        const int32_t dp = tfm_max_s32(peak[j + 1u] - peak[j], 1);
+        const int32_t mu = ((int32_t)j * GRID_STEP_Q16) +
+                           tfm_div_q(tfm_mul_q(f - peak[j], GRID_STEP_Q16, 0u), dp, 0u);
+        m->mu_of_peak_q14[a][i] = (uint16_t)tfm_clamp_s32(mu / 4, 0, 65535);
+    }
+}
+
+/* Axle a's curve grids: the decline past the peak, the shape below it and the
+ * peak's load sensitivity (the prelookups of fz and p again: the same values). */
+VSE_MU_OUT_OF_LINE static void grid_curves(tfm_vse_mu_model_t *m, const vse_tab_t *tc, const vse_tab_t *tp,
+                                           const vse_tab_t *ts, uint32_t a, int32_t fz, int32_t p_nom_q16)
+{
+    tfm_prelookup_t pl_p;
+    tfm_prelookup_t pp_p;
+    tfm_prelookup_t pl_s;
+    tfm_prelookup_t pp_s;
+    pre_load_p(tp, fz, p_nom_q16, &pl_p, &pp_p);
+    pre_load_p(ts, fz, p_nom_q16, &pl_s, &pp_s);
+    /* decline: P / c(max(|kappa|, kappa_peak)) at mu 0.5 */
+    const int32_t p_ref = scalar_mu_pre(tp, &pl_p, &pp_p, MU_REF_Q16);
+    const int32_t k_ref = scalar_mu_pre(ts, &pl_s, &pp_s, MU_REF_Q16);
+    const tfm_prelookup_t pl_c = tfm_prelookup(&tc->ax[0], tfm_convert_q(fz, 12u, tc->ax_frac[0]));
+    const tfm_prelookup_t pm_c = tfm_prelookup(&tc->ax[1], tfm_convert_q(MU_REF_Q16, 16u, tc->ax_frac[1]));
+    for (uint32_t i = 0u; i < TFM_VSE_SLIP_GRID; i++) {
+        const int32_t k = tfm_max_s32((int32_t)i * GRID_STEP_Q16, k_ref);
+        const int32_t c = tfm_max_s32(curve_pre(tc, &pl_c, &pm_c, k), 1);
+        const int32_t d = tfm_div_q(tfm_max_s32(p_ref, c), c, 14u);
+        m->decline_q14[a][i] = (uint16_t)tfm_clamp_s32(d, 16384, 65535);
+    }
+    /* shape: c(|kappa| = u kappa_peak) / P at mu 0.5, u = i/8 (the
+     * curves of other road frictions are taken similar to it: the same
+     * shape over |kappa| / kappa_peak(mu), Pacejka 2012, sec. 3.2,
+     * brush model, where both the peak and its slip scale with mu) */
+    for (uint32_t i = 0u; i < TFM_VSE_SLIP_GRID; i++) {
+        const int32_t k = tfm_mul_q(k_ref, (int32_t)i * 8192, 16u);
+        const int32_t c = tfm_max_s32(curve_pre(tc, &pl_c, &pm_c, k), 0);
+        m->shape_q14[a][i] = (uint16_t)tfm_clamp_s32(tfm_div_q(c, tfm_max_s32(p_ref, 1), 14u), 0, 65535);
+    }
+    /* d ln P / dFz at mu 1 (central difference over +-500 N) */
+    const int32_t dfz = 500 * 4096;
+    const int32_t p_hi = scalar_mu_q16(tp, tfm_sat_add_s32(fz, dfz), VSE_ONE_Q16, p_nom_q16);
+    const int32_t p_lo = scalar_mu_q16(tp, tfm_sat_sub_s32(fz, dfz), VSE_ONE_Q16, p_nom_q16);
+    const int32_t p_1 = tfm_max_s32(scalar_mu_pre(tp, &pl_p, &pp_p, VSE_ONE_Q16), 1);
+    m->l_sens_q28[a] = tfm_clamp_s32(tfm_div_q(p_hi - p_lo, 1000 * p_1, 28u), -SENS_MAX, SENS_MAX);
+}
+
 static void build_grids(tfm_vse_mu_model_t *m, const vse_tab_t *tc, const vse_tab_t *tp,
                         const vse_tab_t *ts, const int32_t fz_static_q12[2], int32_t p_nom_q16)
 {
     m->mu_lo_q16 = tfm_convert_q(m->mu_bp[0], m->mu_frac, 16u);
     m->mu_hi_q16 = tfm_convert_q(m->mu_bp[m->n_mu - 1u], m->mu_frac, 16u);
     for (uint32_t a = 0u; a < 2u; a++) {
-        const int32_t fz = fz_static_q12[a];
-        int32_t peak[TFM_VSE_MU_GRID];
-        m->fz_ref_q12[a] = fz;
-        /* fz and p are fixed over the mu grid: their prelookups once (the
-         * init's cost is that of a background slice of a calibration switch) */
-        tfm_prelookup_t pl_p;
-        tfm_prelookup_t pp_p;
-        tfm_prelookup_t pl_s;
-        tfm_prelookup_t pp_s;
-        pre_load_p(tp, fz, p_nom_q16, &pl_p, &pp_p);
-        pre_load_p(ts, fz, p_nom_q16, &pl_s, &pp_s);
-        for (uint32_t i = 0u; i < TFM_VSE_MU_GRID; i++) {
-            const int32_t mu = (int32_t)i * GRID_STEP_Q16;
-            peak[i] = scalar_mu_pre(tp, &pl_p, &pp_p, mu);
-            m->peak_q14[a][i] = (uint16_t)tfm_clamp_s32(peak[i] / 4, 0, 65535);
-            const int32_t sp = scalar_mu_pre(ts, &pl_s, &pp_s, tfm_max_s32(mu, m->mu_lo_q16 / 4));
-            m->slip_peak_q16[a][i] = (uint16_t)tfm_clamp_s32(sp, 0, 65535);
-        }
-        /* mu(P): P is increasing over the grid; for f beyond the last point
-         * extrapolate on the last interval */
-        for (uint32_t i = 0u; i < TFM_VSE_MU_GRID; i++) {
-            const int32_t f = (int32_t)i * GRID_STEP_Q16;
-            uint32_t j = 0u; /* the interval of f: the count of grid points below it (P increasing) */
-            for (uint32_t jj = 1u; jj < (TFM_VSE_MU_GRID - 1u); jj++) {
-                j += (peak[jj] < f) ? 1u : 0u;
-            }
-            const int32_t dp = tfm_max_s32(peak[j + 1u] - peak[j], 1);
-            const int32_t mu = ((int32_t)j * GRID_STEP_Q16) +
-                               tfm_div_q(tfm_mul_q(f - peak[j], GRID_STEP_Q16, 0u), dp, 0u);
-            m->mu_of_peak_q14[a][i] = (uint16_t)tfm_clamp_s32(mu / 4, 0, 65535);
-        }
-        /* decline: P / c(max(|kappa|, kappa_peak)) at mu 0.5 */
-        const int32_t p_ref = scalar_mu_pre(tp, &pl_p, &pp_p, MU_REF_Q16);
-        const int32_t k_ref = scalar_mu_pre(ts, &pl_s, &pp_s, MU_REF_Q16);
-        const tfm_prelookup_t pl_c = tfm_prelookup(&tc->ax[0], tfm_convert_q(fz, 12u, tc->ax_frac[0]));
-        const tfm_prelookup_t pm_c = tfm_prelookup(&tc->ax[1], tfm_convert_q(MU_REF_Q16, 16u, tc->ax_frac[1]));
-        for (uint32_t i = 0u; i < TFM_VSE_SLIP_GRID; i++) {
-            const int32_t k = tfm_max_s32((int32_t)i * GRID_STEP_Q16, k_ref);
-            const int32_t c = tfm_max_s32(curve_pre(tc, &pl_c, &pm_c, k), 1);
-            const int32_t d = tfm_div_q(tfm_max_s32(p_ref, c), c, 14u);
-            m->decline_q14[a][i] = (uint16_t)tfm_clamp_s32(d, 16384, 65535);
-        }
-        /* shape: c(|kappa| = u kappa_peak) / P at mu 0.5, u = i/8 (the
-         * curves of other road frictions are taken similar to it: the same
-         * shape over |kappa| / kappa_peak(mu), Pacejka 2012, sec. 3.2,
-         * brush model, where both the peak and its slip scale with mu) */
-        for (uint32_t i = 0u; i < TFM_VSE_SLIP_GRID; i++) {
-            const int32_t k = tfm_mul_q(k_ref, (int32_t)i * 8192, 16u);
-            const int32_t c = tfm_max_s32(curve_pre(tc, &pl_c, &pm_c, k), 0);
-            m->shape_q14[a][i] = (uint16_t)tfm_clamp_s32(tfm_div_q(c, tfm_max_s32(p_ref, 1), 14u), 0, 65535);
-        }
-        /* d ln P / dFz at mu 1 (central difference over +-500 N) */
-        const int32_t dfz = 500 * 4096;
-        const int32_t p_hi = scalar_mu_q16(tp, tfm_sat_add_s32(fz, dfz), VSE_ONE_Q16, p_nom_q16);
-        const int32_t p_lo = scalar_mu_q16(tp, tfm_sat_sub_s32(fz, dfz), VSE_ONE_Q16, p_nom_q16);
-        const int32_t p_1 = tfm_max_s32(scalar_mu_pre(tp, &pl_p, &pp_p, VSE_ONE_Q16), 1);
-        m->l_sens_q28[a] = tfm_clamp_s32(tfm_div_q(p_hi - p_lo, 1000 * p_1, 28u), -SENS_MAX, SENS_MAX);
+        grid_peaks(m, tp, ts, a, fz_static_q12[a], p_nom_q16);
+        grid_curves(m, tc, tp, ts, a, fz_static_q12[a], p_nom_q16);
     }
 }
 
