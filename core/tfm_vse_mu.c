@@ -155,6 +155,21 @@ static int32_t curve_pre(const vse_tab_t *t, const tfm_prelookup_t *pl, const tf
 #define VSE_MU_OUT_OF_LINE
 #endif
 
+/* The prelookups of one load and pressure on the peak-mu (p) and the
+ * peak-slip (s) tables. */
+typedef struct {
+    tfm_prelookup_t pl_p;
+    tfm_prelookup_t pp_p;
+    tfm_prelookup_t pl_s;
+    tfm_prelookup_t pp_s;
+} vse_grid_pre_t;
+
+static void grid_pre(const vse_tab_t *tp, const vse_tab_t *ts, int32_t fz, int32_t p_nom_q16, vse_grid_pre_t *g)
+{
+    pre_load_p(tp, fz, p_nom_q16, &g->pl_p, &g->pp_p);
+    pre_load_p(ts, fz, p_nom_q16, &g->pl_s, &g->pp_s);
+}
+
 /* Axle a's peak grids: peak mu and its slip over the road-friction grid, and
  * their inverse mu(P). */
 VSE_MU_OUT_OF_LINE static void grid_peaks(tfm_vse_mu_model_t *m, const vse_tab_t *tp, const vse_tab_t *ts,
@@ -164,17 +179,13 @@ VSE_MU_OUT_OF_LINE static void grid_peaks(tfm_vse_mu_model_t *m, const vse_tab_t
     m->fz_ref_q12[a] = fz;
     /* fz and p are fixed over the mu grid: their prelookups once (the
      * init's cost is that of a background slice of a calibration switch) */
-    tfm_prelookup_t pl_p;
-    tfm_prelookup_t pp_p;
-    tfm_prelookup_t pl_s;
-    tfm_prelookup_t pp_s;
-    pre_load_p(tp, fz, p_nom_q16, &pl_p, &pp_p);
-    pre_load_p(ts, fz, p_nom_q16, &pl_s, &pp_s);
+    vse_grid_pre_t g;
+    grid_pre(tp, ts, fz, p_nom_q16, &g);
     for (uint32_t i = 0u; i < TFM_VSE_MU_GRID; i++) {
         const int32_t mu = (int32_t)i * GRID_STEP_Q16;
-        peak[i] = scalar_mu_pre(tp, &pl_p, &pp_p, mu);
+        peak[i] = scalar_mu_pre(tp, &g.pl_p, &g.pp_p, mu);
         m->peak_q14[a][i] = (uint16_t)tfm_clamp_s32(peak[i] / 4, 0, 65535);
-        const int32_t sp = scalar_mu_pre(ts, &pl_s, &pp_s, tfm_max_s32(mu, m->mu_lo_q16 / 4));
+        const int32_t sp = scalar_mu_pre(ts, &g.pl_s, &g.pp_s, tfm_max_s32(mu, m->mu_lo_q16 / 4));
         m->slip_peak_q16[a][i] = (uint16_t)tfm_clamp_s32(sp, 0, 65535);
     }
     /* mu(P): P is increasing over the grid; for f beyond the last point
@@ -197,15 +208,11 @@ VSE_MU_OUT_OF_LINE static void grid_peaks(tfm_vse_mu_model_t *m, const vse_tab_t
 VSE_MU_OUT_OF_LINE static void grid_curves(tfm_vse_mu_model_t *m, const vse_tab_t *tc, const vse_tab_t *tp,
                                            const vse_tab_t *ts, uint32_t a, int32_t fz, int32_t p_nom_q16)
 {
-    tfm_prelookup_t pl_p;
-    tfm_prelookup_t pp_p;
-    tfm_prelookup_t pl_s;
-    tfm_prelookup_t pp_s;
-    pre_load_p(tp, fz, p_nom_q16, &pl_p, &pp_p);
-    pre_load_p(ts, fz, p_nom_q16, &pl_s, &pp_s);
+    vse_grid_pre_t g;
+    grid_pre(tp, ts, fz, p_nom_q16, &g);
     /* decline: P / c(max(|kappa|, kappa_peak)) at mu 0.5 */
-    const int32_t p_ref = scalar_mu_pre(tp, &pl_p, &pp_p, MU_REF_Q16);
-    const int32_t k_ref = scalar_mu_pre(ts, &pl_s, &pp_s, MU_REF_Q16);
+    const int32_t p_ref = scalar_mu_pre(tp, &g.pl_p, &g.pp_p, MU_REF_Q16);
+    const int32_t k_ref = scalar_mu_pre(ts, &g.pl_s, &g.pp_s, MU_REF_Q16);
     const tfm_prelookup_t pl_c = tfm_prelookup(&tc->ax[0], tfm_convert_q(fz, 12u, tc->ax_frac[0]));
     const tfm_prelookup_t pm_c = tfm_prelookup(&tc->ax[1], tfm_convert_q(MU_REF_Q16, 16u, tc->ax_frac[1]));
     for (uint32_t i = 0u; i < TFM_VSE_SLIP_GRID; i++) {
@@ -227,7 +234,7 @@ VSE_MU_OUT_OF_LINE static void grid_curves(tfm_vse_mu_model_t *m, const vse_tab_
     const int32_t dfz = 500 * 4096;
     const int32_t p_hi = scalar_mu_q16(tp, tfm_sat_add_s32(fz, dfz), VSE_ONE_Q16, p_nom_q16);
     const int32_t p_lo = scalar_mu_q16(tp, tfm_sat_sub_s32(fz, dfz), VSE_ONE_Q16, p_nom_q16);
-    const int32_t p_1 = tfm_max_s32(scalar_mu_pre(tp, &pl_p, &pp_p, VSE_ONE_Q16), 1);
+    const int32_t p_1 = tfm_max_s32(scalar_mu_pre(tp, &g.pl_p, &g.pp_p, VSE_ONE_Q16), 1);
     m->l_sens_q28[a] = tfm_clamp_s32(tfm_div_q(p_hi - p_lo, 1000 * p_1, 28u), -SENS_MAX, SENS_MAX);
 }
 
