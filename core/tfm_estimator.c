@@ -583,7 +583,9 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                     tfm_est_dugoff(&s, est->cfg.combine, &f);
                 }
                 if (set->opt_data[1] != NULL) {
-                    /* the lateral force at zero slip angle (ply-steer, conicity, slip ratio) */
+                    /* the lateral force at zero slip angle (ply-steer, conicity, slip
+                     * ratio); called in each branch: one call after the branches
+                     * gives the same outputs but a 264-byte step frame (bound 256) */
                     tfm_est_curve_fy0(set, &wk, &s, &f);
                 }
                 /* the brush moment per unit trail times the zero-slip trail */

@@ -93,6 +93,23 @@ static void write_csv_row(FILE *f, const hs_vehicle_state_t *s,
     fputc('\n', f);
 }
 
+/* The time from t0 until |mu_hat - mu| <= 0.1 for good, ms (summary's
+ * mu_step_detect_ms, mu_brake_detect_ms): last_bad the last sample outside
+ * 0.1, last the last sample; -1 no origin (t0 < 0), -2 not settled by the
+ * end, 0 within 0.1 from t0 on. */
+static double settle_ms(double t0, double last_bad, double last)
+{
+    double ms;
+    if (t0 < 0.0) {
+        ms = -1.0;
+    } else if (last_bad >= last && last_bad >= t0) {
+        ms = -2.0;
+    } else {
+        ms = last_bad < t0 ? 0.0 : 1000.0 * (last_bad - t0) + 1.0;
+    }
+    return ms;
+}
+
 int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
                const hs_sim_options_t *opt, hs_sim_result_t *res)
 {
@@ -469,20 +486,9 @@ int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
     res->final_speed_mps = st.vx_mps;
     for (int w = 0; w < HS_WHEELS; w++) {
         res->mu_hat_rms_error[w] = mu_n[w] > 0 ? sqrt(mu_sq[w] / (double)mu_n[w]) : -1.0;
-        if (!braking_run || last_sample[w] < sc->brake_start_s) {
-            res->mu_brake_detect_ms[w] = -1.0;
-        } else if (last_bad[w] >= last_sample[w]) {
-            res->mu_brake_detect_ms[w] = -2.0; /* not settled by the end */
-        } else {
-            res->mu_brake_detect_ms[w] = last_bad[w] < sc->brake_start_s ? 0.0 : 1000.0 * (last_bad[w] - sc->brake_start_s) + 1.0;
-        }
-        if (t_surface[w] < 0.0) {
-            res->mu_step_detect_ms[w] = -1.0;
-        } else if (last_bad[w] >= last_sample[w] && last_bad[w] >= t_surface[w]) {
-            res->mu_step_detect_ms[w] = -2.0; /* not settled by the end */
-        } else {
-            res->mu_step_detect_ms[w] = last_bad[w] < t_surface[w] ? 0.0 : 1000.0 * (last_bad[w] - t_surface[w]) + 1.0;
-        }
+        const double t_brake = (braking_run && last_sample[w] >= sc->brake_start_s) ? sc->brake_start_s : -1.0;
+        res->mu_brake_detect_ms[w] = settle_ms(t_brake, last_bad[w], last_sample[w]);
+        res->mu_step_detect_ms[w] = settle_ms(t_surface[w], last_bad[w], last_sample[w]);
     }
     res->mu_class_error = class_n > 0 ? (double)class_bad / (double)class_n : -1.0;
     res->t_45_15_s = (t45 >= 0.0 && t15 >= 0.0) ? t15 - t45 : -1.0;
