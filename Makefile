@@ -36,10 +36,9 @@ WARN := -std=c11 -Wall -Wextra -Wconversion -Wsign-conversion -Wshadow \
 INCLUDES := -Icore -Ican -Ihal -Ifirmware -Ilut_gen -Ihost_sim -Itests/support
 DEPFLAGS := -MMD -MP
 
-# TFM_EST_INLINE_PHASES: the estimator's per-wheel phases inlined (speed) in the
-# host programs; every other build keeps them separate functions (small stack,
-# the ECU's form: core/tfm_estimator.c), the sanitizer and coverage runs included
-HOST_CFLAGS := $(WARN) -O2 -g $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L -DTFM_EST_INLINE_PHASES=1
+# Every build compiles the same estimator code (core/tfm_estimator.c: its
+# per-wheel phases are separate functions on the host as on the ECU)
+HOST_CFLAGS := $(WARN) -O2 -g $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L
 SAN_CFLAGS  := $(WARN) -O1 -g -fno-omit-frame-pointer \
                -fsanitize=address,undefined -fno-sanitize-recover=all \
                $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L -DTFM_TEST_SANITIZED=1
@@ -410,7 +409,7 @@ test-lut-cli: deps-py $(BUILD)/host/bin/lut_gen
 # program and test stays GCC; make fuzz uses the same clang.
 FAST_CC ?= clang
 FAST_AR ?= llvm-ar
-FAST_CFLAGS := $(WARN) -O2 -g -flto=thin $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L -DTFM_EST_INLINE_PHASES=1
+FAST_CFLAGS := $(WARN) -O2 -g -flto=thin $(DEPFLAGS) $(INCLUDES) -D_POSIX_C_SOURCE=200809L
 FAST_LDFLAGS := -O2 -flto=thin -fuse-ld=lld
 $(BUILD)/host-fast/%.o: %.c | deps-fast
 	@mkdir -p $(@D)

@@ -197,19 +197,16 @@ static int32_t scalar(const tfm_est_tables_t *t, uint32_t id, const int32_t *raw
  * configuration (make test checks it; the table model 256), where the
  * whole wheel in one function spilled ~150 bytes of temporaries (400).  The
  * price is the calls: ~+250 M4 instructions per 4-wheel step (make
- * bench-core).  The host builds inline the phases (EST_PHASE below).
- * Each phase is constant time; which phases run depends on the
+ * bench-core).  Every build, the host's included, compiles the same phases
+ * (EST_PHASE below).  Each phase is constant time; which phases run depends on the
  * configuration only.
  */
 /* EST_PHASE keeps a phase its own function (noinline; noclone keeps gcc
  * from passing a struct's fields as extra stack arguments to a clone): the
- * small-stack form, the default for every target built by gcc or clang.
- * The host builds define TFM_EST_INLINE_PHASES (Makefile: build/host and
- * build/host-fast) to inline them for speed; other compilers inline at
- * will (the stack bound then is theirs to check). */
-#if defined(TFM_EST_INLINE_PHASES)
-#define EST_PHASE
-#elif defined(__GNUC__) && defined(__has_attribute)
+ * small-stack form, on every target built by gcc or clang (host and ECU run
+ * the same step code); other compilers inline at will (the stack bound then
+ * is theirs to check). */
+#if defined(__GNUC__) && defined(__has_attribute)
 #if __has_attribute(noclone)
 #define EST_PHASE __attribute__((noinline, noclone))
 #else
@@ -512,6 +509,14 @@ EST_PHASE static void est_wheel_outputs(const est_wheel_work_t *wk, const est_sl
     o->status = status;
 }
 
+/* f->mz = t mz (Q8.24: the trail t, m, Q16.16, times the moment per unit
+ * trail or times fy): a phase of its own, so that the saturating 64-bit
+ * product's registers are not tfm_est_step's (its frame stays 192 bytes) */
+EST_PHASE static void est_wheel_mz(est_force_t *f, int32_t t)
+{
+    f->mz = est_mul_q16(t, f->mz);
+}
+
 void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *out)
 {
     if ((est == NULL) || (out == NULL)) {
@@ -566,7 +571,7 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                     tfm_est_curve_slips(&wk, &s);
                     o->status |= tfm_est_curve_fx(set, &wk, s.mu, s.opk, &f);
                     o->status |= tfm_est_curve_fy(set, &wk, s.r, s.camber_py, s.opk, &f);
-                    f.mz = est_mul_q16(f.mz, f.fy);   /* trail fy, Q8.24 */
+                    est_wheel_mz(&f, f.fy);   /* trail fy, Q8.24 */
                 }
                 if (set->opt_data[1] != NULL) {
                     tfm_est_curve_fy0(set, &wk, &s, &f);   /* the zero-slip-angle force, as for Dugoff / Gim */
@@ -589,7 +594,7 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                     tfm_est_curve_fy0(set, &wk, &s, &f);
                 }
                 /* the brush moment per unit trail times the zero-slip trail */
-                f.mz = est_mul_q16(scalar(set, TFM_TABLE_TRAIL, wk.raw), f.mz);   /* Q8.24 */
+                est_wheel_mz(&f, scalar(set, TFM_TABLE_TRAIL, wk.raw));   /* Q8.24 */
             }
             int32_t util = tfm_est_ellipse(&f, wk.lim_b, wk.lim_d, wk.lim_l);
             est_wheel_outputs(&wk, &s, &f, util, o);

@@ -252,7 +252,8 @@ typedef struct {
     uint32_t n_sa;
     uint32_t crc;             /**< CRC-32 of the blob (identifies the calibration) */
     /* the scalar tables' sums to Q16.16 (est_sum_q16), est_rsh32(sum, r) with
-     * r = 15 - shift: (sum + sum_round) >> sum_rsh, minus sum_bias; r = 0
+     * r = 15 - shift and the constants of est_shift_consts
+     * (core/tfm_estimator_priv.h): (sum + sum_round) >> sum_rsh, minus sum_bias; r = 0
      * (the identity) for ROLLING_RADIUS, whose sum is kept */
     uint32_t sum_round[16];   /**< 2^31 + 2^(r-1) (2^31 for r = 0) */
     uint32_t sum_bias[16];    /**< 2^31 >> r */
@@ -267,14 +268,6 @@ typedef struct {
     uint8_t in_sh[3];         /**< l or r */
     uint8_t in_left[3];       /**< 1: shift >= 0 */
     uint8_t in_reserved[2];
-#if defined(__SSE2__) && defined(__GNUC__)
-    /* x86-64 form of the trilinear sums (core/tfm_estimator_tables.c), set by
-     * init: the scalar tables in the order of its four 4-wide groups (slots
-     * 0..9, 11..15, 15 again; slot 10 is never read), an absent table as
-     * table 0, and the lane masks (-1 present, 0 absent: its sum is 0) */
-    const int16_t *sum_data[16];
-    int32_t sum_keep[16];
-#endif
 } tfm_est_tables_t;
 
 /** Relaxation state of one wheel. */

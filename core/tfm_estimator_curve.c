@@ -58,11 +58,7 @@ typedef struct {
     uint32_t base;  /* element index of corner (i, j, k) */
     uint32_t n3;    /* slip axis length: offset of corner j+1 */
     uint32_t plane; /* n_mu n3: offset of corner i+1 */
-#if defined(EST_SUMS_DSP)
-    est_cell_pairs_t pw;
-#else
-    est_cell_weights_t cw;
-#endif
+    est_cell_form_t cf;
 } est_curve_cell_t;
 
 static inline void curve_cell(const est_lm_cell_t *lm, uint32_t n_mu, uint32_t n3,
@@ -71,13 +67,7 @@ static inline void curve_cell(const est_lm_cell_t *lm, uint32_t n_mu, uint32_t n
     cc->base = ((uint32_t)lm->row * n3) + p_slip->index;
     cc->n3 = n3;
     cc->plane = n_mu * n3;
-#if defined(EST_SUMS_DSP)
-    est_cell_weights_t cw;
-    est_cell_weights(lm, p_slip->fraction, &cw);
-    est_cell_pairs(&cw, &cc->pw);
-#else
-    est_cell_weights(lm, p_slip->fraction, &cc->cw);
-#endif
+    est_cell_form(lm, p_slip->fraction, &cc->cf);
 }
 
 /* Value of curve table slot at the cell, Q16.16, saturated (the sum is the
@@ -85,13 +75,7 @@ static inline void curve_cell(const est_lm_cell_t *lm, uint32_t n_mu, uint32_t n
 static inline int32_t curve_value(const tfm_est_tables_t *set, uint32_t slot,
                                   const est_curve_cell_t *cc)
 {
-#if defined(EST_SUMS_DSP)
-    const uint32_t oq = cc->n3 * 2u;
-    const uint32_t ot = cc->plane * 2u;
-    int32_t sum = est_cell_sum_dsp(set->data[slot], cc->base, oq, ot, ot + oq, &cc->pw);
-#else
-    int32_t sum = est_cell_sum_c(&set->data[slot][cc->base], cc->n3, cc->plane, &cc->cw);
-#endif
+    int32_t sum = est_cell_sum(set->data[slot], cc->base, cc->n3, cc->plane, &cc->cf);
     return est_shift_cal(sum, (int32_t)set->shift[slot] - 15);
 }
 
@@ -148,15 +132,8 @@ void tfm_est_curve_fy0(const tfm_est_tables_t *set, const est_wheel_work_t *wk, 
     curve_cell(&wk->lm, set->n_mu, set->n_sr, &pk, &ck);
     /* both read (the same instructions for either sign), as curve_value with
      * the optional tables' Q formats */
-#if defined(EST_SUMS_DSP)
-    const uint32_t oq = ck.n3 * 2u;
-    const uint32_t ot = ck.plane * 2u;
-    int32_t sb = est_cell_sum_dsp(set->opt_data[1], ck.base, oq, ot, ot + oq, &ck.pw);
-    int32_t sd = est_cell_sum_dsp(set->opt_data[2], ck.base, oq, ot, ot + oq, &ck.pw);
-#else
-    int32_t sb = est_cell_sum_c(&set->opt_data[1][ck.base], ck.n3, ck.plane, &ck.cw);
-    int32_t sd = est_cell_sum_c(&set->opt_data[2][ck.base], ck.n3, ck.plane, &ck.cw);
-#endif
+    int32_t sb = est_cell_sum(set->opt_data[1], ck.base, ck.n3, ck.plane, &ck.cf);
+    int32_t sd = est_cell_sum(set->opt_data[2], ck.base, ck.n3, ck.plane, &ck.cf);
     int32_t fyb = est_shift_cal(sb, (int32_t)set->opt_shift[1] - 15);   /* Fy/Fz, Q16.16, |.| <= 1/2 */
     int32_t fyd = est_shift_cal(sd, (int32_t)set->opt_shift[2] - 15);
     /* ISO Fy of the left tire; the right one's (wk->re_q28 < 0, est_wheel_slip)

@@ -90,16 +90,11 @@ static inline int64_t est_rsh64(int64_t x, uint32_t k)
     uint64_t b = bias >> k;
     return (int64_t)q - (int64_t)b;
 }
-/** (a * b) / 2^k rounded to nearest, ties away from zero (so the product is
- *  exactly odd: mul(-a, b) == -mul(a, b)), saturated; k in 1..62. */
+/** (a * b) / 2^k rounded half up (tfm_fixp.h's rule), saturated; k in 1..62
+ *  (|a b| <= 2^62: est_rsh64's range). */
 static inline int32_t est_mul(int32_t a, int32_t b, uint32_t k)
 {
-    int64_t p = (int64_t)a * (int64_t)b;
-    uint64_t m = 0u - (uint64_t)(p < 0);
-    uint64_t u = ((uint64_t)p ^ m) - m;                 /* |p| <= 2^62 */
-    u = (u + (((uint64_t)1 << k) >> 1)) >> k;
-    u = (u > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : u;
-    return est_signed((int32_t)u, (uint32_t)(p < 0));
+    return est_sat64(est_rsh64((int64_t)a * (int64_t)b, k));
 }
 /** (a * b) / 2^k rounded half up, NOT saturated: only for operands whose
  *  product is known to fit (polynomials on bounded arguments); k in 1..32. */
@@ -116,29 +111,14 @@ static inline int32_t est_mul_b(int32_t a, int32_t b, uint32_t k)
     uint32_t r = (uint32_t)(u >> k);
     return (int32_t)r;
 }
-/** est_mul without the saturation (same rounding, half away from zero):
- *  the same value as est_mul when |a b| < 2^(31 + k) - 2^(k - 1), which the
- *  caller proves; k in 1..32.  floor((p + 2^(k-1) - [p < 0]) / 2^k) (est_mul)
- *  in a logical shift of the two's-complement word: for k <= 32 the low 32
- *  bits of the logical and the arithmetic shift are the same (they differ in
- *  the top k bits only), and the result fits them by the caller's bound. */
-static inline int32_t est_mul_sb(int32_t a, int32_t b, uint32_t k)
-{
-    int64_t p = (int64_t)a * (int64_t)b;
-    uint64_t u = ((uint64_t)p + (((uint64_t)1 << k) >> 1)) - (uint64_t)(p < 0);
-    uint32_t r = (uint32_t)(u >> k);
-    return (int32_t)r;
-}
 /** Q16.16 x Q16.16 -> Q16.16. */
 static inline int32_t est_mul_q16(int32_t a, int32_t b) { return est_mul(a, b, 16u); }
-/** est_mul_q16(a, sc) for a scale 0 <= sc <= 2^16 (same result): |a| sc
- *  has at most 47 bits, so only an UMULL and a rounding shift (the result
- *  saturates only for a = INT32_MIN). */
+/** est_mul_q16(a, sc) for a scale 0 <= sc <= 2^16 (same result): |a sc / 2^16|
+ *  <= |a|, and a = INT32_MIN with sc = 2^16 gives INT32_MIN exactly, so the
+ *  rounded product always fits int32: est_mul_b, no saturation. */
 static inline int32_t est_mul_frac16(int32_t a, int32_t sc)
 {
-    uint64_t p = (uint64_t)est_uabs(a) * (uint64_t)(uint32_t)sc;   /* <= 2^47 */
-    uint32_t u = (uint32_t)((p + 32768u) >> 16);                    /* <= 2^31 */
-    return est_signed((int32_t)est_umin(u, (uint32_t)INT32_MAX), (uint32_t)(a < 0));
+    return est_mul_b(a, sc, 16u);
 }
 /** Non-negative a, b: (a * b) / 2^k rounded, saturated to INT32_MAX. */
 static inline int32_t est_mulu(int32_t a, int32_t b, uint32_t k)
@@ -158,68 +138,103 @@ static inline int32_t est_mulu_b(int32_t a, int32_t b, uint32_t k)
     uint32_t r = (uint32_t)(p >> k);
     return (int32_t)r;
 }
-/** round(x / 2^r), ties up, 32-bit, r in 0..31, for |x| <= 2^30 (unsigned bias:
- *  no shift of a negative value). */
+/* The one form of the 32-bit shifts by a count that is a constant or a
+ * calibration constant (a Q format): est_shift_k applies the constants of
+ * est_shift_consts, computed where the count is (folded by the compiler for
+ * a constant count, once by init for the tables' and axes' Q formats:
+ * tfm_est_tables_t sum_* / in_*), so every such shift is the same
+ * arithmetic whether its constants come from the count or from init. */
+/** Constants of est_shift_k for a shift sh in -31..31 (sh >= 0: x 2^sh,
+ *  saturated; sh < 0: round(x / 2^-sh), ties up; |sh| > 31 as 31):
+ *  left 1 for sh >= 0; n the count; for a left shift a = 2^(31-n) - 1 (the
+ *  largest x whose x 2^n fits) and b = 2^n - 1 (the low bits filled for a
+ *  high x: INT32_MAX); for a right shift a = 2^31 + 2^(n-1) (the unsigned
+ *  bias plus the rounding half) and b = 2^31 >> n (the bias removed). */
+typedef struct {
+    uint32_t a;
+    uint32_t b;
+    uint32_t n;
+    uint32_t left;
+} est_shift_k_t;
+
+/** The right-shift constants for a count r in 0..31 (est_rsh_k). */
+static inline est_shift_k_t est_rsh_consts(uint32_t r)
+{
+    est_shift_k_t c;
+    c.n = r & 31u;
+    c.left = 0u;
+    c.a = 0x80000000u + (((uint32_t)1u << c.n) >> 1);
+    c.b = 0x80000000u >> c.n;
+    return c;
+}
+static inline est_shift_k_t est_shift_consts(int32_t sh)
+{
+    est_shift_k_t c;
+    if (sh >= 0) {
+        c.n = (uint32_t)((sh < 31) ? sh : 31);
+        c.left = 1u;
+        c.a = 0x7FFFFFFFu >> c.n;
+        c.b = ((uint32_t)1u << c.n) - 1u;
+    } else {
+        c = est_rsh_consts((uint32_t)((sh > -31) ? -sh : 31));
+    }
+    return c;
+}
+/** round(x / 2^n), ties up, with est_shift_consts' right-shift constants
+ *  a, b: the unsigned bias keeps it free of shifts of negative values, and
+ *  is removed in unsigned arithmetic (for n = 0, (int32_t)u - INT32_MIN
+ *  overflowed int: found by tests/fuzz/fuzz_blob, frac_bits 1 tables);
+ *  |x| <= 2^30. */
+static inline int32_t est_rsh_k(int32_t x, uint32_t n, uint32_t a, uint32_t b)
+{
+    uint32_t v = (((uint32_t)x + a) >> n) - b;
+    return (int32_t)v;
+}
+/** x 2^n saturated in 32 bits with est_shift_consts' left-shift constants
+ *  (hi = a, fill = b): clamp to [-hi - 1, hi], shift, and for x > hi fill
+ *  the low n bits (INT32_MAX; the mask form keeps gcc from branching on x):
+ *  the same values as est_sat64(x 2^n), no 64-bit product. */
+static inline int32_t est_lsh_k(int32_t x, uint32_t n, uint32_t a, uint32_t b)
+{
+    const int32_t hi = (int32_t)a;
+    uint32_t u = ((uint32_t)est_clamp(x, -hi - 1, hi) << n) | ((0u - (uint32_t)(x > hi)) & b);
+    return (int32_t)u;
+}
+/** The shift of constants c (est_shift_consts): the branch depends on the
+ *  count only (a constant or a calibration constant), never on x. */
+static inline int32_t est_shift_k(int32_t x, uint32_t left, uint32_t n, uint32_t a, uint32_t b)
+{
+    return (left != 0u) ? est_lsh_k(x, n, a, b) : est_rsh_k(x, n, a, b);
+}
+/** round(x / 2^r), ties up, 32-bit, r in 0..31, for |x| <= 2^30. */
 static inline int32_t est_rsh32(int32_t x, uint32_t r)
 {
-    uint32_t u = (uint32_t)x + 0x80000000u + (((uint32_t)1u << r) >> 1);
-    /* the bias removed in unsigned arithmetic: for r = 0, (int32_t)u - INT32_MIN
-     * overflowed int (found by tests/fuzz/fuzz_blob, frac_bits 1 tables) */
-    uint32_t v = (u >> r) - (0x80000000u >> r);
-    return (int32_t)v;
+    const est_shift_k_t c = est_rsh_consts(r);
+    return est_rsh_k(x, c.n, c.a, c.b);
 }
 /** x * 2^sh (sh > 0, saturated) or round(x / 2^-sh) (sh < 0); sh in -31..31,
  *  |x| <= 2^30, for a shift that is a calibration constant (an axis or table
  *  Q format): the branch depends on the blob, never on x, so the instruction
- *  count is constant for a given calibration.  The left shift saturates in
- *  32 bits (x outside [-2^(31-sh), 2^(31-sh) - 1] -> INT32_MIN / INT32_MAX,
- *  selects, no 64-bit product): the same values as est_sat64(x 2^sh). */
+ *  count is constant for a given calibration. */
 static inline int32_t est_shift_cal(int32_t x, int32_t sh)
 {
     int32_t v;
     if (sh >= 0) {
-        uint32_t l = (uint32_t)est_min(sh, 31);
-        uint32_t uhi = 0x7FFFFFFFu >> l;
-        int32_t hi = (int32_t)uhi;          /* largest x whose x 2^l fits */
-        int32_t lo = -hi - 1;               /* smallest: -2^(31-l) */
-        /* clamp, shift, and for x > hi fill the low l bits: INT32_MAX
-         * (the mask form keeps gcc from branching on x) */
-        uint32_t low = ((uint32_t)1u << l) - 1u;
-        uint32_t u = ((uint32_t)est_clamp(x, lo, hi) << l) | ((0u - (uint32_t)(x > hi)) & low);
-        v = (int32_t)u;
+        const uint32_t n = (uint32_t)((sh < 31) ? sh : 31);
+        v = est_lsh_k(x, n, 0x7FFFFFFFu >> n, ((uint32_t)1u << n) - 1u);
     } else {
-        v = est_rsh32(x, (uint32_t)est_min(-sh, 31));
+        const uint32_t n = (uint32_t)((sh > -31) ? -sh : 31);
+        v = est_rsh_k(x, n, 0x80000000u + (((uint32_t)1u << n) >> 1), 0x80000000u >> n);
     }
     return v;
 }
 
 /** est_shift_cal(x, set->axis_shift[a]) for the input of scalar axis a
- *  (load, mu, pressure) with the axis's constants from init (the same
- *  value: tests/core/test_tfm_estimator_sums.c): no shift count, bound or
- *  mask computed per step. */
+ *  (load, mu, pressure) with the axis's constants from init
+ *  (est_shift_consts): no shift count, bound or mask computed per step. */
 static inline int32_t est_shift_axis(const tfm_est_tables_t *set, uint32_t a, int32_t x)
 {
-    uint32_t u;
-    const uint32_t sh = set->in_sh[a];
-    if (set->in_left[a] != 0u) {
-        const int32_t hi = (int32_t)set->in_a[a];     /* largest x whose x 2^l fits */
-        uint32_t fill = (0u - (uint32_t)(x > hi)) & set->in_b[a];
-        u = ((uint32_t)est_clamp(x, -hi - 1, hi) << sh) | fill;
-    } else {
-        u = (((uint32_t)x + set->in_a[a]) >> sh) - set->in_b[a];
-    }
-    return (int32_t)u;
-}
-
-/** x * 2^sh (sh > 0, saturated) or round(x / 2^-sh) (sh < 0); sh in -31..31,
- *  |x| <= 2^30, without a branch. */
-static inline int32_t est_shift(int32_t x, int32_t sh)
-{
-    uint32_t l = (uint32_t)est_clamp(sh, 0, 31);
-    uint32_t r = (uint32_t)est_clamp(-sh, 0, 31);
-    int32_t v = est_rsh32(x, r);
-    uint64_t scale = (uint64_t)1 << l;
-    return est_sat64((int64_t)v * (int64_t)scale);
+    return est_shift_k(x, set->in_left[a], set->in_sh[a], set->in_a[a], set->in_b[a]);
 }
 
 /* ---- division (one UDIV, relative error <= ~3e-5) -------------------------- */
@@ -306,13 +321,6 @@ static inline int32_t est_recip_opk_q24(int32_t opk)
     v |= 0u - ((uint32_t)(e > 15) | dz);
     return (int32_t)est_umin(v, (uint32_t)INT32_MAX);
 }
-/** Signed n * 2^k / d, saturated (sign of n/d). */
-static inline int32_t est_div_s(int32_t n, int32_t d, int32_t k)
-{
-    int32_t m = est_div_u(est_uabs(n), est_uabs(d), k);
-    return est_signed(m, (uint32_t)((n < 0) != (d < 0)));
-}
-
 /* ---- square root (two Newton steps, relative error <= 2^-15) -------------- */
 
 /**
@@ -440,8 +448,7 @@ static inline int32_t tfm_est_scalar_q(const tfm_est_tables_t *set, uint32_t slo
  */
 static inline int32_t est_sum_q16(const tfm_est_tables_t *set, uint32_t slot, int32_t sum)
 {
-    uint32_t v = (((uint32_t)sum + set->sum_round[slot]) >> set->sum_rsh[slot]) - set->sum_bias[slot];
-    return (int32_t)v;
+    return est_rsh_k(sum, set->sum_rsh[slot], set->sum_round[slot], set->sum_bias[slot]);
 }
 /** Value of a scalar table (any slot but ROLLING_RADIUS), Q16.16: converted
  *  once per step by tfm_est_scalars (est_sum_q16). */
@@ -583,7 +590,7 @@ static inline void est_brush_combine(const est_slip_t *s, int32_t wa, int32_t ms
 {
     /* ms / |slip| in Q16.16: large when camber makes ms with little slip */
     int32_t rs = est_div_u((uint32_t)est_max(ms, 0), (uint32_t)s->camber_py, 16);
-    /* no saturation (est_mul_sb, a plain sum; the values of est_mul and
+    /* no saturation (est_mul_b, a plain sum; the values of est_mul and
      * est_sat64): the adhesion part |(px, py) wa| <= |K sigma| r lambda^2
      * <= mu / 2 (Dugoff: lambda = min(mu / (2 |K sigma| r), 1); Gim: 3 mu z
      * (1 - z)^2 <= 4 mu / 9; r saturated below 1 / (1 + kappa) only lowers
@@ -591,8 +598,8 @@ static inline void est_brush_combine(const est_slip_t *s, int32_t wa, int32_t ms
      * hypot |slip| to its rounding; a saturated rs = 2^31 - 1 means
      * |slip| < ms 2^-15), and mu <= 8 (MU_STATIC <= 4, mu_road <= 2): each
      * term below 2^27.1, the sum below 2^28 in Q8.24 */
-    f->fx = est_mul_sb(s->px, wa, 20u) + est_mul_sb(s->kappa, rs, 16u);
-    f->fy = est_mul_sb(s->py, wa, 20u) + est_mul_sb(s->tan_alpha, rs, 16u);
+    f->fx = est_mul_b(s->px, wa, 20u) + est_mul_b(s->kappa, rs, 16u);
+    f->fy = est_mul_b(s->py, wa, 20u) + est_mul_b(s->tan_alpha, rs, 16u);
 }
 
 /** l_n^3 = (1 - min(z, 1))^3 for the normalized slip z (Q16.16, >= 0), Q16.16. */
@@ -618,9 +625,9 @@ static inline int32_t est_brush_mz_unit(int32_t py, int32_t ln3, int32_t r)
     int32_t w = est_mulu_q16(ln3, r);                               /* Q8.24 */
     /* py w cannot saturate: w = 0 unless z < 1, i.e. |py| r <= ks r
      * < 3 mu (mu < 8: mus <= 4, mu_road <= 2), so |py w| < 24 2^44 and
-     * the Q8.24 result < 2^28.6 (est_mul_sb: no saturating select,
+     * the Q8.24 result < 2^28.6 (est_mul_b: no saturating select,
      * which gcc compiles to a data-dependent branch here) */
-    return est_mul_sb(py, w, 20u);                                  /* Q8.24 */
+    return est_mul_b(py, w, 20u);                                  /* Q8.24 */
 }
 
 /** tfm_estimator_dugoff.c: forces and, in f->mz, the brush aligning moment

@@ -13,10 +13,24 @@
  * lower one, so every pair sums to its 2-D weight and the 8 weights to
  * exactly 2^15.  The sum of value x weight is then the interpolated value in
  * units of 2^-15 LSB, an exact int32 (|value x weight| <= 2^15 x 2^15, any
- * order of the terms gives the same bits): on the Cortex-M4 by SMLAD on the
- * adjacent pairs along the third axis, elsewhere in plain C, with the same
- * result (host = M4 digests of tests/target; tests/core/
- * test_tfm_estimator_sums.c).
+ * order of the terms gives the same bits): in plain C (est_cell_sum_c) on
+ * every target but the Cortex-M4, there by SMLAD on the adjacent pairs
+ * along the third axis (est_cell_sum_dsp), with the same result.
+ *
+ * The one target-specific form left (issue 18: such a form stays only if it
+ * pays 15 % of the whole step), and it does not pay that: measured (make
+ * bench-core, m4-hard, 4-wheel step), the default step takes 8,539
+ * instructions with SMLAD and 9,339 with the portable sums (-8.6 %; the
+ * table model 14,443 / 15,379, -6.1 %).  It is kept for the stack, an
+ * exception to the rule: with the portable sums gcc spills the eight weights
+ * (SMLAD needs four packed ones), the frames of tfm_est_scalars and of the
+ * curve lookups grow by 16 bytes and the step's worst stack to 264 B
+ * (default) and 280 B (any configuration), over its 256-byte bound (make
+ * test-stack); the portable weights packed two to a word (SMLABB / SMLATT
+ * pairs) did not shrink the frames.
+ * Tested bit-equal: host (portable) = m4-soft = m4-hard (DSP) digests
+ * (tests/target, make bench-core) and tests/core/test_tfm_estimator_sums.c
+ * (the portable form against a 64-bit reference sum).
  *
  * Layout: value (i, j, k) of a table over (load, mu, third axis) is at
  * data[(i n_mu + j) n3 + k]: corner (i, j, k) at base = row n3 + k, the
@@ -74,7 +88,7 @@ static inline void est_cell_weights(const est_lm_cell_t *lm, uint32_t f, est_cel
     cw->c11 = w11 - cw->h11;
 }
 
-#if defined(EST_SUMS_DSP) || (defined(__SSE2__) && defined(__GNUC__))
+#if defined(EST_SUMS_DSP)
 /** Two int16 weights (-32768 .. 32767) in one word: lo in bits 0..15, hi in 16..31. */
 static inline uint32_t est_pack16(int32_t lo, int32_t hi)
 {
@@ -144,6 +158,41 @@ static inline int32_t est_cell_sum_c(const int16_t *p, uint32_t n3, uint32_t pla
     s += (int32_t)u[0] * cw->c11;
     s += (int32_t)u[1] * cw->h11;
     return s;
+}
+
+/** The cell's weights in the form of the build's sums: packed negated
+ *  pairs for SMLAD on the Cortex-M4, the 8 weights elsewhere. */
+#if defined(EST_SUMS_DSP)
+typedef est_cell_pairs_t est_cell_form_t;
+#else
+typedef est_cell_weights_t est_cell_form_t;
+#endif
+
+/** The weights of lm split by the third axis' fraction f (UQ0.16), in the
+ *  build's form. */
+static inline void est_cell_form(const est_lm_cell_t *lm, uint32_t f, est_cell_form_t *cf)
+{
+#if defined(EST_SUMS_DSP)
+    est_cell_weights_t cw;
+    est_cell_weights(lm, f, &cw);
+    est_cell_pairs(&cw, cf);
+#else
+    est_cell_weights(lm, f, cf);
+#endif
+}
+
+/** Trilinear sum of table d at the cell: corner (i, j, k) at element base,
+ *  n3 the third axis' length, plane = n_mu n3 (offsets in elements). */
+static inline int32_t est_cell_sum(const int16_t *d, uint32_t base, uint32_t n3, uint32_t plane,
+                                   const est_cell_form_t *cf)
+{
+#if defined(EST_SUMS_DSP)
+    const uint32_t oq = n3 * 2u;
+    const uint32_t ot = plane * 2u;
+    return est_cell_sum_dsp(d, base, oq, ot, ot + oq, cf);
+#else
+    return est_cell_sum_c(&d[base], n3, plane, cf);
+#endif
 }
 
 #endif /* TFM_ESTIMATOR_SUMS_H */

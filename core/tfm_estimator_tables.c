@@ -9,28 +9,20 @@
  * the weights of the 8 corners are products of the per-axis fractions, made
  * to sum to exactly 2^15 so a constant table interpolates exactly).
  *
- * The trilinear sums come in three forms with identical results (exact int32
- * sums, any order of the terms): Cortex-M4 DSP (SMLAD on the pressure pairs;
- * host = M4 digests of tests/target), x86-64 SSE2 (PMADDWD on the same pairs
- * of four tables at once: 4.3x fewer instructions than the portable sums on
- * the host build, -6.7 % of the estimator step) and the portable C sums for
- * every other target (TFM_EST_PORTABLE_SUMS forces them;
- * tests/core/test_tfm_estimator_sums.c compares them with the form of the
- * build on every cell corner and 10^6 random cells).  Each form converts
- * every sum once to the table's value in Q16.16 (est_sum_q16, constants
- * from init), the step's phases read the values.
+ * The trilinear sums have the portable C form on every target but the
+ * Cortex-M4, where SMLAD is kept for the stack bound (tfm_estimator_sums.h
+ * says why and what it measured); the x86-64 SSE2 form (PMADDWD, measured at
+ * 6.7 % of the host step: under the 15 % a target form must pay) and its
+ * fields of tfm_est_tables_t were removed (issue 18: one struct layout on
+ * every target).  Every sum is converted once to the
+ * table's value in Q16.16 (est_sum_q16, constants from init), the step's
+ * phases read the values.
  */
 #include <stddef.h>
 #include <string.h>
 
 #include "tfm_estimator_priv.h"
 #include "tfm_estimator_sums.h"
-
-#if defined(__SSE2__) && defined(__GNUC__)
-/* slot of each lane of the x86-64 sums' four groups (tfm_est_tables_t.sum_data);
- * lane 15 is the optional ROLLING_RADIUS_SPEED table (set by init) */
-static const uint8_t EST_SUMS_ORDER[16] = {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u, 11u, 12u, 13u, 14u, 15u, 15u};
-#endif
 
 const char *tfm_est_table_name(uint32_t table_id)
 {
@@ -258,34 +250,18 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
             if ((slot == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) || (slot == EST_RRS)) {
                 r = 0u;   /* the sum is kept (tfm_est_scalar_q; EST_RRS: ROLLING_RADIUS_SPEED, opt_shift[0]) */
             }
-            set->sum_rsh[slot] = (uint8_t)r;
-            set->sum_round[slot] = 0x80000000u + ((1u << r) >> 1);
-            set->sum_bias[slot] = 0x80000000u >> r;
+            const est_shift_k_t c = est_rsh_consts(r);
+            set->sum_rsh[slot] = (uint8_t)c.n;
+            set->sum_round[slot] = c.a;
+            set->sum_bias[slot] = c.b;
         }
         for (uint32_t a = 0u; a < 3u; a++) {
-            const int32_t sh = (int32_t)set->axis_shift[a];
-            const uint32_t l = (uint32_t)est_clamp(sh, 0, 31);
-            const uint32_t r = (uint32_t)est_clamp(-sh, 0, 31);
-            if (sh >= 0) {
-                set->in_left[a] = 1u;
-                set->in_sh[a] = (uint8_t)l;
-                set->in_a[a] = 0x7FFFFFFFu >> l;
-                set->in_b[a] = (1u << l) - 1u;
-            } else {
-                set->in_left[a] = 0u;
-                set->in_sh[a] = (uint8_t)r;
-                set->in_a[a] = 0x80000000u + ((1u << r) >> 1);
-                set->in_b[a] = 0x80000000u >> r;
-            }
+            const est_shift_k_t c = est_shift_consts((int32_t)set->axis_shift[a]);
+            set->in_left[a] = (uint8_t)c.left;
+            set->in_sh[a] = (uint8_t)c.n;
+            set->in_a[a] = c.a;
+            set->in_b[a] = c.b;
         }
-#if defined(__SSE2__) && defined(__GNUC__)
-        for (uint32_t k = 0u; k < 16u; k++) {
-            /* lane 15: the ROLLING_RADIUS_SPEED table (into raw[EST_RRS]) */
-            const int16_t *d = (k < 15u) ? set->data[EST_SUMS_ORDER[k]] : set->opt_data[0];
-            set->sum_data[k] = (d != NULL) ? d : set->data[0];
-            set->sum_keep[k] = (d != NULL) ? -1 : 0;
-        }
-#endif
     } else {
         (void)memset(set, 0, sizeof *set);
     }
@@ -294,46 +270,6 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
 
 /* Scalar slots of the tables every configuration needs (ids 1..10). */
 #define EST_ALWAYS_SLOTS 10u
-
-/* x86-64 (SSE2 is part of the base ISA) with GCC / clang vector extensions
- * and builtins (no intrinsics header: the core includes only stdint / stddef
- * / string); never on the Cortex-M4 */
-#if defined(__SSE2__) && defined(__GNUC__) && !defined(TFM_EST_PORTABLE_SUMS) && \
-    !defined(EST_SUMS_DSP)
-#define EST_SUMS_SSE2 1
-typedef int32_t est_v4si __attribute__((vector_size(16)));
-typedef int16_t est_v8hi __attribute__((vector_size(16)));
-
-static inline int32_t est_load_pair(const int16_t *d, uint32_t byte_off)
-{
-    int32_t v;
-    (void)memcpy(&v, (const uint8_t *)d + byte_off, 4u);
-    return v;
-}
-
-/* Trilinear sums of four tables at once: lane i of each vector holds the
- * pressure pair of table i at one of the four (load, mu) corners; PMADDWD
- * multiplies the pairs by the packed negated weights and adds each pair (two
- * signed 16 x 16 products), four PADDD give the four sums (negated).  The
- * same exact integers as the plain sums (no partial sum leaves int32). */
-static inline est_v4si est_sums4_sse2(const int16_t *const d[4], uint32_t b0, uint32_t oq, uint32_t ot,
-                                      uint32_t ou, est_v4si wp, est_v4si wq, est_v4si wt, est_v4si wu)
-{
-    est_v4si vp = {est_load_pair(d[0], b0), est_load_pair(d[1], b0), est_load_pair(d[2], b0),
-                   est_load_pair(d[3], b0)};
-    est_v4si vq = {est_load_pair(d[0], b0 + oq), est_load_pair(d[1], b0 + oq),
-                   est_load_pair(d[2], b0 + oq), est_load_pair(d[3], b0 + oq)};
-    est_v4si vt = {est_load_pair(d[0], b0 + ot), est_load_pair(d[1], b0 + ot),
-                   est_load_pair(d[2], b0 + ot), est_load_pair(d[3], b0 + ot)};
-    est_v4si vu = {est_load_pair(d[0], b0 + ou), est_load_pair(d[1], b0 + ou),
-                   est_load_pair(d[2], b0 + ou), est_load_pair(d[3], b0 + ou)};
-    est_v4si acc = __builtin_ia32_pmaddwd128((est_v8hi)vp, (est_v8hi)wp);
-    acc += __builtin_ia32_pmaddwd128((est_v8hi)vq, (est_v8hi)wq);
-    acc += __builtin_ia32_pmaddwd128((est_v8hi)vt, (est_v8hi)wt);
-    acc += __builtin_ia32_pmaddwd128((est_v8hi)vu, (est_v8hi)wu);
-    return -acc;
-}
-#endif
 
 void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_pressure,
                      est_wheel_work_t *wk)
@@ -344,27 +280,20 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
     const uint32_t s0 = set->n_mu * n2;
     const uint32_t base = ((uint32_t)lm->row * n2) + p_pressure->index;
     /* the load x mu weights split by the pressure fraction (every pair sums
-     * to its 2-D weight: exact total) */
-    est_cell_weights_t cw;
-    est_cell_weights(lm, p_pressure->fraction, &cw);
+     * to its 2-D weight: exact total), in the form of the build's sums */
+    est_cell_form_t cf;
+    est_cell_form(lm, p_pressure->fraction, &cf);
 
     /* exact int32 sums (|value x weight| <= 2^15 x 2^15, weights sum to
-     * 2^15): any order of the terms gives the same bits */
-#if defined(EST_SUMS_DSP)
-    /* Cortex-M4 DSP: SMLAD on the pressure pairs (tfm_estimator_sums.h) */
-    est_cell_pairs_t pw;
-    est_cell_pairs(&cw, &pw);
-    const uint32_t oq = n2 * 2u;          /* byte offsets of the other rows */
-    const uint32_t ot = s0 * 2u;
-    const uint32_t ou = ot + oq;
-    /* slots 0..9 (ids 1..10) are required by every configuration
-     * (required_slots), so present in any initialized set: no test.  Both
-     * loops unrolled (gcc's pragma; other compilers ignore it): each slot's
-     * table pointer and conversion constants become fixed offsets, no loop
-     * counter competes for the registers of the weights and offsets */
+     * 2^15): any order of the terms gives the same bits.  Slots 0..9
+     * (ids 1..10) are required by every configuration (required_slots), so
+     * present in any initialized set: no test.  Both loops unrolled (gcc's
+     * pragma; other compilers ignore it): each slot's table pointer and
+     * conversion constants become fixed offsets, no loop counter competes
+     * for the registers of the weights and offsets */
 #pragma GCC unroll 10
     for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
-        raw[slot] = est_sum_q16(set, slot, est_cell_sum_dsp(set->data[slot], base, oq, ot, ou, &pw));
+        raw[slot] = est_sum_q16(set, slot, est_cell_sum(set->data[slot], base, n2, s0, &cf));
     }
 #pragma GCC unroll 6
     for (uint32_t slot = EST_ALWAYS_SLOTS; slot < EST_SCALAR_SLOTS; slot++) {
@@ -372,65 +301,8 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
         const int16_t *d = (slot == EST_RRS) ? set->opt_data[0] : set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */
-            s = est_sum_q16(set, slot, est_cell_sum_dsp(d, base, oq, ot, ou, &pw));
+            s = est_sum_q16(set, slot, est_cell_sum(d, base, n2, s0, &cf));
         }
         raw[slot] = s;
     }
-#elif defined(EST_SUMS_SSE2)
-    {
-        const int32_t wp1 = (int32_t)est_pack16(-cw.c00, -cw.h00);
-        const int32_t wq1 = (int32_t)est_pack16(-cw.c01, -cw.h01);
-        const int32_t wt1 = (int32_t)est_pack16(-cw.c10, -cw.h10);
-        const int32_t wu1 = (int32_t)est_pack16(-cw.c11, -cw.h11);
-        const est_v4si wp = {wp1, wp1, wp1, wp1};
-        const est_v4si wq = {wq1, wq1, wq1, wq1};
-        const est_v4si wt = {wt1, wt1, wt1, wt1};
-        const est_v4si wu = {wu1, wu1, wu1, wu1};
-        const uint32_t b0 = base * 2u;
-        const uint32_t oq = n2 * 2u;
-        const uint32_t ot = s0 * 2u;
-        const uint32_t ou = ot + oq;
-        /* the tables in group order, absent ones as table 0 with a zero lane
-         * mask (set by init: constant per blob); slot 10 (HALF_LENGTH, not
-         * read) gets lane 15, ROLLING_RADIUS_SPEED (0 when absent) */
-        const int16_t *const *grp = set->sum_data;
-        est_v4si keep_a;
-        est_v4si keep_b;
-        (void)memcpy(&keep_a, &set->sum_keep[8], sizeof keep_a);
-        (void)memcpy(&keep_b, &set->sum_keep[12], sizeof keep_b);
-        const est_v4si r0 = est_sums4_sse2(&grp[0], b0, oq, ot, ou, wp, wq, wt, wu);
-        const est_v4si r1 = est_sums4_sse2(&grp[4], b0, oq, ot, ou, wp, wq, wt, wu);
-        const est_v4si r2 = est_sums4_sse2(&grp[8], b0, oq, ot, ou, wp, wq, wt, wu) & keep_a;
-        const est_v4si r3 = est_sums4_sse2(&grp[12], b0, oq, ot, ou, wp, wq, wt, wu) & keep_b;
-        (void)memcpy(&raw[0], &r0, sizeof r0);
-        (void)memcpy(&raw[4], &r1, sizeof r1);
-        raw[8] = r2[0];
-        raw[9] = r2[1];
-        raw[EST_RRS] = r3[3];
-        raw[11] = r2[2];
-        raw[12] = r2[3];
-        raw[13] = r3[0];
-        raw[14] = r3[1];
-        raw[15] = r3[2];
-        /* each sum to Q16.16 (an absent slot's 0 stays 0) */
-        for (uint32_t slot = 0u; slot < EST_SCALAR_SLOTS; slot++) {
-            raw[slot] = est_sum_q16(set, slot, raw[slot]);
-        }
-    }
-#else
-    /* slots 0..9 (ids 1..10) are required by every configuration
-     * (required_slots), so present in any initialized set: no test */
-    for (uint32_t slot = 0u; slot < EST_ALWAYS_SLOTS; slot++) {
-        raw[slot] = est_sum_q16(set, slot, est_cell_sum_c(&set->data[slot][base], n2, s0, &cw));
-    }
-    for (uint32_t slot = EST_ALWAYS_SLOTS; slot < EST_SCALAR_SLOTS; slot++) {
-        /* slot 10 (HALF_LENGTH, not read by the step): ROLLING_RADIUS_SPEED */
-        const int16_t *d = (slot == EST_RRS) ? set->opt_data[0] : set->data[slot];
-        int32_t s = 0;
-        if (d != NULL) {            /* the configuration's tables: constant per blob */
-            s = est_sum_q16(set, slot, est_cell_sum_c(&d[base], n2, s0, &cw));
-        }
-        raw[slot] = s;
-    }
-#endif
 }

@@ -17,11 +17,17 @@
  *   core/ carries its format in its name suffix or its comment
  *   (e.g. `slip_ratio_q16` is Q16.16, `fz_n` is an integer count of newtons).
  *
- * Rounding rule
- *   Every right shift that discards bits rounds to nearest, ties toward
- *   +infinity ("round half up"): result = floor(x / 2^n + 1/2).
- *   Division rounds to nearest, ties away from zero.
- *   Functions named `_trunc` are the only exceptions and say so.
+ * Rounding rule (the one rule of core/: this header and the estimator's
+ * inline helpers of tfm_estimator_priv.h)
+ *   Every right shift and product that discards bits rounds to nearest,
+ *   ties toward +infinity ("round half up"): result = floor(exact + 1/2),
+ *   signed and unsigned alike; so do the estimator's divisions (of
+ *   non-negative magnitudes).  The one exception is the signed division
+ *   tfm_div_q here, which rounds ties away from zero, because the CAN
+ *   encoders (can/tfm_can_codec.h, tfm_can_div_round_s32 and the generated
+ *   per-signal encoders) are specified as exactly tfm_div_q (a wire
+ *   contract).  Functions named `_trunc` are the only other exceptions and
+ *   say so.
  *
  * Saturation rule
  *   Every result that does not fit its type is clamped to the type's range
@@ -117,7 +123,7 @@ int32_t tfm_mul_q31(int32_t a, int32_t b);
 
 /**
  * Generic fixed-point division: (num * 2^frac_bits) / den, rounded to nearest
- * (ties away from zero), saturated to int32_t. num in Qn, den in Qd, result in
+ * (ties away from zero: the rounding rule's one exception, above), saturated to int32_t. num in Qn, den in Qd, result in
  * Q(n - d + frac_bits). frac_bits 0..31 (larger values are treated as 31).
  * In: any num, any den. Out: full int32 range (INT32_MIN / -1 -> INT32_MAX).
  * den == 0: INT32_MAX if num > 0, INT32_MIN if num < 0, 0 if num == 0.

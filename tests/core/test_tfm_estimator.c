@@ -353,13 +353,26 @@ static void fy_is_odd_in_alpha(void **st)
                     step_one(&est, &w, &p);
                     w.vy_q16 = -w.vy_q16;
                     step_one(&est, &w, &n);
-                    if (abs(p.fy_q12 + n.fy_q12) > 1 || abs(p.fx_q12 - n.fx_q12) > 1 || abs(p.mz_q12 + n.mz_q12) > 1) {
+                    /* the one rounding rule (ties toward +infinity,
+                     * tfm_fixp.h) makes a product of -a differ from the
+                     * negated product of a by 1 LSB at a tie; through the
+                     * model's divisions (relative precision 2^-15 each, up
+                     * to two in series) that stays within 1 LSB + 2^-14 of
+                     * the force's magnitude (a component is the magnitude
+                     * times its direction), and of Mz (a product of three
+                     * rounded factors: l_n^3, r, the trail) within
+                     * 1 LSB + 2^-13 */
+                    int tfy = 1 + ((abs(p.fx_q12) + abs(p.fy_q12)) / 16384);
+                    int tfx = tfy;
+                    int tmz = 1 + (abs(p.mz_q12) / 8192);
+                    if (abs(p.fy_q12 + n.fy_q12) > tfy || abs(p.fx_q12 - n.fx_q12) > tfx ||
+                        abs(p.mz_q12 + n.mz_q12) > tmz) {
                         printf("model %u combine %u k %d a %d: fy %d %d fx %d %d mz %d %d\n", model, combine, k, a,
                                p.fy_q12, n.fy_q12, p.fx_q12, n.fx_q12, p.mz_q12, n.mz_q12);
                     }
-                    assert_true(abs(p.fy_q12 + n.fy_q12) <= 1);
-                    assert_true(abs(p.fx_q12 - n.fx_q12) <= 1);
-                    assert_true(abs(p.mz_q12 + n.mz_q12) <= 1);
+                    assert_true(abs(p.fy_q12 + n.fy_q12) <= tfy);
+                    assert_true(abs(p.fx_q12 - n.fx_q12) <= tfx);
+                    assert_true(abs(p.mz_q12 + n.mz_q12) <= tmz);
                     assert_true(p.fy_q12 < 0); /* ISO: Fy opposes vy > 0 */
                 }
             }

@@ -3,8 +3,9 @@
  * earlier forms.  This test keeps the earlier forms as references and
  * requires bit-identical results on exhaustive ranges and on deterministic
  * pseudo-random operands (edge values included): est_div_u, est_sqrt_u64,
- * est_mul, est_mul_b, est_mulu, est_mul_frac16, est_shift_cal, the unsaturated
- * est_mulu_b / est_mul_sb (within their bounds), est_brush_combine's
+ * est_mul (against an exact 128-bit form of tfm_fixp.h's rounding rule),
+ * est_mul_b, est_mulu, est_mul_frac16, est_shift_cal, the unsaturated
+ * est_mulu_b / est_mul_b (within their bounds), est_brush_combine's
  * unsaturated sums (against the saturated form, on the brush models' weights
  * over random slips, stiffnesses and friction) and the 32-bit third-axis split of the cell
  * weights (tfm_est_scalars); tfm_est_atan_q16 and tfm_est_ellipse against
@@ -78,14 +79,15 @@ static int32_t ref_mulu(int32_t a, int32_t b, uint32_t k)
     return (int32_t)p;
 }
 
+/* (a b) / 2^k rounded half up (floor(x + 1/2), tfm_fixp.h's rule), saturated:
+ * exact in 128 bits */
 static int32_t ref_mul(int32_t a, int32_t b, uint32_t k)
 {
-    int64_t p = (int64_t)a * (int64_t)b;
-    uint64_t m = 0u - (uint64_t)(p < 0);
-    uint64_t u = ((uint64_t)p ^ m) - m;
-    u = (u + (((uint64_t)1 << k) >> 1)) >> k;
-    u = (u > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : u;
-    return est_signed((int32_t)u, (uint32_t)(p < 0));
+    __int128 t = ((__int128)a * b) + (((__int128)1 << k) >> 1);
+    __int128 d = (__int128)1 << k;
+    __int128 q = (t >= 0) ? (t / d) : -((-t + d - 1) / d);
+    q = (q > INT32_MAX) ? INT32_MAX : ((q < INT32_MIN) ? INT32_MIN : q);
+    return (int32_t)q;
 }
 
 /* est_shift_cal before the 32-bit saturating left shift */
@@ -399,18 +401,19 @@ static void mulu_b_matches_mulu_below_bound(void **st)
     }
 }
 
-/* est_mul_sb (unsaturated) equals est_mul wherever the rounded magnitude fits */
-static void mul_sb_matches_mul_below_bound(void **st)
+/* est_mul_b (unsaturated) equals est_mul wherever the rounded product fits */
+static void mul_b_matches_mul_below_bound(void **st)
 {
     (void)st;
     for (long i = 0; i < N_RANDOM; i++) {
         uint32_t k = 1u + (rnd() % 32u);
         int32_t a = (int32_t)pick();
         int32_t b = (int32_t)pick();
-        int64_t p = (int64_t)a * (int64_t)b;
-        uint64_t m = (p < 0) ? (uint64_t)(-(p + 1)) + 1u : (uint64_t)p;
-        if (((m + (((uint64_t)1 << k) >> 1)) >> k) <= (uint64_t)INT32_MAX) {
-            assert_int_equal(est_mul_sb(a, b, k), ref_mul(a, b, k));
+        __int128 t = ((__int128)a * b) + (((__int128)1 << k) >> 1);
+        __int128 d = (__int128)1 << k;
+        __int128 q = (t >= 0) ? (t / d) : -((-t + d - 1) / d);
+        if ((q <= INT32_MAX) && (q >= INT32_MIN)) {
+            assert_int_equal(est_mul_b(a, b, k), est_mul(a, b, k));
         }
     }
 }
@@ -547,7 +550,7 @@ int main(void)
         cmocka_unit_test(recips_match_div_u),
         cmocka_unit_test(ellipse_matches_reference),
         cmocka_unit_test(mulu_b_matches_mulu_below_bound),
-        cmocka_unit_test(mul_sb_matches_mul_below_bound),
+        cmocka_unit_test(mul_b_matches_mul_below_bound),
         cmocka_unit_test(brush_combine_needs_no_saturation),
         cmocka_unit_test(mul_frac16_matches_mul_q16),
         cmocka_unit_test(weight_split_matches_rsh64),

@@ -1,30 +1,18 @@
-/* tfm_est_scalars (core/tfm_estimator_tables.c) has three forms of the
- * trilinear sums: Cortex-M4 DSP (SMLAD on the pressure pairs), x86-64 SSE2
- * (PMADDWD over four tables at once) and the portable C sums (every other
- * target).  The M4 form is checked against the host by the shared vector
- * digests (tests/target, host = m4-soft = m4-hard); this test compiles the
- * portable form here (the source included with TFM_EST_PORTABLE_SUMS and its
- * two functions renamed) and requires raw[] identical to the library's form
- * of this build (SSE2 on x86-64) for every slot, on the synthetic and the
- * built-in table sets, in configurations where the optional tables (relaxation
- * lengths, rolling radius) are present and absent (absent slots must be 0),
- * at every cell corner and edge fraction and at 10^6 pseudo-random cells and
- * fractions (fixed seed); and the conversion of a sum to Q16.16
- * (est_sum_q16 with constants from init) equals est_rsh32 for every slot,
- * and the input shift onto the axes (est_shift_axis) equals est_shift_cal. */
-/* the portable form, renamed (the library's tfm_est_scalars is the one under
- * test); before cmocka.h, whose fail() macro the source's own fail() would hit */
-#define TFM_EST_PORTABLE_SUMS 1
-#define tfm_est_scalars portable_est_scalars
-#define tfm_est_parse_tables portable_est_parse_tables
-#define tfm_est_table_name portable_est_table_name
-#include "../../core/tfm_estimator_tables.c"
-#undef tfm_est_scalars
-#undef tfm_est_parse_tables
-#undef tfm_est_table_name
-void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_pressure,
-                     est_wheel_work_t *wk);
-
+/* tfm_est_scalars (core/tfm_estimator_tables.c) has one form of the
+ * trilinear sums, portable C on every target (the Cortex-M4 SMLAD and x86-64
+ * SSE2 forms were removed: neither paid 15 % of the step, issue 18).  This
+ * test requires its raw[] (every slot's value in Q16.16; the sums of the
+ * rolling radius and of the optional ROLLING_RADIUS_SPEED, in the slot
+ * EST_RRS, kept) identical to a plain 64-bit trilinear sum over the 8
+ * corners addressed by the table's 3-D index (load slowest) with the same
+ * corner weights (est_lm_cell, split by the pressure fraction), converted by est_rsh64,
+ * on the synthetic and the built-in table sets, in configurations where the
+ * optional tables (relaxation lengths, rolling radius) are present and
+ * absent (absent slots must be 0), at every cell corner and edge fraction
+ * and at 10^6 pseudo-random cells and fractions (fixed seed); and the
+ * conversion of a sum to Q16.16 (est_sum_q16 with constants from init)
+ * equals est_rsh32 for every slot, and the input shift onto the axes
+ * (est_shift_axis, constants from init) equals est_shift_cal. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -34,6 +22,8 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
 #include "tfm_blob.h"
 #include "tfm_default_calibration.h"
 #include "tfm_estimator.h"
+#include "tfm_estimator_priv.h"
+#include "tfm_estimator_sums.h"
 #include "tfm_synth_tables.h"
 
 #if defined(TFM_TEST_SANITIZED)
@@ -50,31 +40,61 @@ static uint32_t rnd32(void)
     return (uint32_t)(g_lcg >> 32);
 }
 
+/* the value of slot s at the cell, plain 64-bit form */
+static int32_t ref_value(const tfm_est_tables_t *set, uint32_t s, const est_lm_cell_t *lm, uint32_t il,
+                         uint32_t im, uint32_t ip, uint32_t fp)
+{
+    const int16_t *d = (s == EST_RRS) ? set->opt_data[0] : set->data[s];
+    if (d == NULL) {
+        return 0;
+    }
+    /* the corner weights: the (load, mu) weights of the cell (est_lm_cell)
+     * split by the pressure fraction, h = round(w f / 2^16) ties up, c = w - h */
+    const int32_t w2[2][2] = {{est_lm_w00(lm), (int32_t)lm->w01}, {(int32_t)lm->w10, (int32_t)lm->w11}};
+    int32_t w[2][2][2];
+    for (uint32_t a = 0; a < 2u; a++) {
+        for (uint32_t b = 0; b < 2u; b++) {
+            const int32_t h = (int32_t)est_rsh64((int64_t)w2[a][b] * (int64_t)fp, 16u);
+            w[a][b][1] = h;
+            w[a][b][0] = w2[a][b] - h;
+        }
+    }
+    const uint32_t nm = set->n_mu;
+    const uint32_t np = set->n_pressure;
+    int64_t sum = 0;
+    for (uint32_t a = 0; a < 2u; a++) {
+        for (uint32_t b = 0; b < 2u; b++) {
+            for (uint32_t c = 0; c < 2u; c++) {
+                sum += (int64_t)d[((((il + a) * nm) + (im + b)) * np) + (ip + c)] * w[a][b][c];
+            }
+        }
+    }
+    if ((s == EST_SLOT(TFM_TABLE_ROLLING_RADIUS)) || (s == EST_RRS)) {
+        return (int32_t)sum;   /* kept (exact: |sum| <= 2^30) */
+    }
+    return (int32_t)est_rsh64(sum, (uint32_t)(15 - (int32_t)set->shift[s]));
+}
+
 static void check_cell(const tfm_est_tables_t *set, uint32_t il, uint32_t fl, uint32_t im, uint32_t fm,
                        uint32_t ip, uint32_t fp, uint32_t *absent_seen)
 {
     const tfm_prelookup_t pl = {il, fl, 0u};
     const tfm_prelookup_t pm = {im, fm, 0u};
     const tfm_prelookup_t pp = {ip, fp, 0u};
-    est_wheel_work_t lib_wk;
-    est_wheel_work_t ref_wk;
-    int32_t *lib = lib_wk.raw;
-    int32_t *ref = ref_wk.raw;
+    est_wheel_work_t wk;
     for (uint32_t s = 0; s < EST_SCALAR_SLOTS; s++) {
-        lib[s] = (int32_t)0x5A5A5A5A;
-        ref[s] = (int32_t)0x3C3C3C3C;
+        wk.raw[s] = (int32_t)0x5A5A5A5A;
     }
-    est_lm_cell(&pl, &pm, set->n_mu, &lib_wk.lm);
-    ref_wk.lm = lib_wk.lm;
-    tfm_est_scalars(set, &pp, &lib_wk);
-    portable_est_scalars(set, &pp, &ref_wk);
+    est_lm_cell(&pl, &pm, set->n_mu, &wk.lm);
+    tfm_est_scalars(set, &pp, &wk);
     for (uint32_t s = 0; s < EST_SCALAR_SLOTS; s++) {
-        if (lib[s] != ref[s]) {
-            fail_msg("slot %u at cell (%u %u, %u %u, %u %u): %d, portable %d", s, il, fl, im, fm, ip, fp,
-                     lib[s], ref[s]);
+        int32_t ref = ref_value(set, s, &wk.lm, il, im, ip, fp);
+        if (wk.raw[s] != ref) {
+            fail_msg("slot %u at cell (%u %u, %u %u, %u %u): %d, reference %d", s, il, fl, im, fm, ip, fp,
+                     wk.raw[s], ref);
         }
         if (set->data[s] == NULL) {
-            assert_int_equal(lib[s], 0);
+            assert_int_equal(wk.raw[s], 0);
             *absent_seen |= 1u << s;
         }
     }
