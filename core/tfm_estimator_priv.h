@@ -218,15 +218,8 @@ static inline int32_t est_rsh32(int32_t x, uint32_t r)
  *  count is constant for a given calibration. */
 static inline int32_t est_shift_cal(int32_t x, int32_t sh)
 {
-    int32_t v;
-    if (sh >= 0) {
-        const uint32_t n = (uint32_t)((sh < 31) ? sh : 31);
-        v = est_lsh_k(x, n, 0x7FFFFFFFu >> n, ((uint32_t)1u << n) - 1u);
-    } else {
-        const uint32_t n = (uint32_t)((sh > -31) ? -sh : 31);
-        v = est_rsh_k(x, n, 0x80000000u + (((uint32_t)1u << n) >> 1), 0x80000000u >> n);
-    }
-    return v;
+    const est_shift_k_t c = est_shift_consts(sh);
+    return est_shift_k(x, c.left, c.n, c.a, c.b);
 }
 
 /** est_shift_cal(x, set->axis_shift[a]) for the input of scalar axis a
