@@ -123,7 +123,8 @@ int32_t tfm_mul_q31(int32_t a, int32_t b);
 
 /**
  * Generic fixed-point division: (num * 2^frac_bits) / den, rounded to nearest
- * (ties away from zero: the rounding rule's one exception, above), saturated to int32_t. num in Qn, den in Qd, result in
+ * (ties away from zero: the rounding rule's one exception, above), saturated
+ * to int32_t. num in Qn, den in Qd, result in
  * Q(n - d + frac_bits). frac_bits 0..31 (larger values are treated as 31).
  * In: any num, any den. Out: full int32 range (INT32_MIN / -1 -> INT32_MAX).
  * den == 0: INT32_MAX if num > 0, INT32_MIN if num < 0, 0 if num == 0.

@@ -1,18 +1,21 @@
-/* tfm_est_scalars (core/tfm_estimator_tables.c) has one form of the
- * trilinear sums, portable C on every target (the Cortex-M4 SMLAD and x86-64
- * SSE2 forms were removed: neither paid 15 % of the step, issue 18).  This
- * test requires its raw[] (every slot's value in Q16.16; the sums of the
+/* tfm_est_scalars (core/tfm_estimator_tables.c) has the portable C form of
+ * the trilinear sums on every target but the Cortex-M4, which keeps SMLAD
+ * (tfm_estimator_sums.h says why; its bits equal the portable form's by the
+ * host = m4-soft = m4-hard digests of tests/target and make bench-core); the
+ * x86-64 SSE2 form was removed (issue 18).  This test requires the
+ * portable form's raw[] (every slot's value in Q16.16; the sums of the
  * rolling radius and of the optional ROLLING_RADIUS_SPEED, in the slot
  * EST_RRS, kept) identical to a plain 64-bit trilinear sum over the 8
- * corners addressed by the table's 3-D index (load slowest) with the same
- * corner weights (est_lm_cell, split by the pressure fraction), converted by est_rsh64,
- * on the synthetic and the built-in table sets, in configurations where the
- * optional tables (relaxation lengths, rolling radius) are present and
- * absent (absent slots must be 0), at every cell corner and edge fraction
- * and at 10^6 pseudo-random cells and fractions (fixed seed); and the
- * conversion of a sum to Q16.16 (est_sum_q16 with constants from init)
- * equals est_rsh32 for every slot, and the input shift onto the axes
- * (est_shift_axis, constants from init) equals est_shift_cal. */
+ * corners addressed by the table's 3-D index (load slowest) with the cell's
+ * corner weights recomputed here (est_lm_cell, split by the pressure
+ * fraction), converted by est_rsh64, on the synthetic and the built-in
+ * table sets, in configurations where the optional tables (relaxation
+ * lengths, rolling radius) are present and absent (absent slots must be 0),
+ * at every cell corner and edge fraction and at 10^6 pseudo-random cells
+ * and fractions (fixed seed); and the conversion of a sum to Q16.16
+ * (est_sum_q16 with constants from init) equals est_rsh32 for every slot,
+ * and the input shift onto the axes (est_shift_axis, constants from init)
+ * equals est_shift_cal. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
