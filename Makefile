@@ -390,6 +390,12 @@ bench: bench-lut
 test-integration: test-lut-cli
 test-lut-cli: deps-py $(BUILD)/host/bin/lut_gen
 	@tests/lut_gen/cli_check.sh $(BUILD)/host/bin/lut_gen
+# test-sim-cli (integration): tests/host_sim/sim_cli_check.sh - tirefm_sim's
+# --brake-gain-error (range, summary.json sensors, the default unchanged).
+.PHONY: test-sim-cli
+test-integration: test-sim-cli
+test-sim-cli: deps-py $(BUILD)/host/bin/tirefm_sim
+	@tests/host_sim/sim_cli_check.sh $(BUILD)/host/bin/tirefm_sim
 
 # ---- benchmarks: host timing and log replay (host_sim/tirefm_bench_main.c) ----
 # make bench-host: per-step time of the ECU logic (tfm_app_receive + tfm_app_cycle,

@@ -63,6 +63,10 @@ static const char USAGE[] =
     "                  mu-free: real sensors and a threshold ABS that uses no friction.\n"
     "                  Every other mode also runs truth-fed for the *_truth_fed figures\n"
     "                  e.g. --mode mu-free host_sim/scenarios/ice_braking.scn\n"
+    "  --brake-gain-error F,R  the brake-pressure sensors' gain error, front and rear\n"
+    "                  axle, relative, each -0.5..0.5 (default 0.10,-0.10), to measure\n"
+    "                  the estimators' sensitivity to it (summary.json sensors)\n"
+    "                  e.g. --brake-gain-error 0,0 host_sim/scenarios/split_mu_braking.scn\n"
     "  --no-plots      skip gnuplot\n"
     "  --no-reference  skip the locked-wheel reference run\n"
     "  --vehicle-mu    do not send the per-wheel road friction (TFM_RoadMuWheels):\n"
@@ -101,6 +105,7 @@ typedef struct {
     int substeps;
     int vehicle_mu_only;
     int mode;                    /**< hs_mode_t */
+    double brake_gain_error[2];  /**< the sensors' brake-gain error per axle (hs_sensors.h) */
 } options_t;
 
 static const char *const MODE_NAMES[3] = {"estimated", "truth-fed", "mu-free"};
@@ -206,6 +211,8 @@ static hs_sim_options_t run_options(const options_t *o, hs_truth_t *truth, hs_ec
     opt.substeps = o->substeps;
     opt.vehicle_mu_only = o->vehicle_mu_only;
     opt.mode = o->mode;
+    opt.sensors.brake_gain_error[0] = o->brake_gain_error[0];
+    opt.sensors.brake_gain_error[1] = o->brake_gain_error[1];
     return opt;
 }
 
@@ -284,7 +291,13 @@ static void json_wheels(FILE *f, const char *key, const double v[HS_WHEELS])
 int main(int argc, char **argv)
 {
     options_t o = {"build/run", NULL, "lut_gen/tires/p205-55r16.tire", NULL, 0, 0, 0, 0, 240.0, 1, 0, NULL, 0, 1, 5, 0,
-                   HS_MODE_ESTIMATED};
+                   HS_MODE_ESTIMATED, {0.0, 0.0}};
+    {
+        hs_sensor_config_t sd;
+        hs_sensor_config_default(&sd);
+        o.brake_gain_error[0] = sd.brake_gain_error[0];
+        o.brake_gain_error[1] = sd.brake_gain_error[1];
+    }
     int first = argc;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -323,6 +336,19 @@ int main(int argc, char **argv)
                 fprintf(stderr, "tirefm_sim: --mode: `%s` is not estimated, truth-fed or mu-free\n", m);
                 return 2;
             }
+        } else if (strcmp(a, "--brake-gain-error") == 0 && i + 1 < argc) {
+            char *end;
+            const char *v = argv[++i];
+            const double ef = strtod(v, &end);
+            const int comma = end != v && *end == ',';  /* a number, then the comma */
+            const char *rear = end + 1;
+            const double er = comma ? strtod(rear, &end) : 0.0;
+            if (!comma || end == rear || *end != '\0' || !(ef >= -0.5 && ef <= 0.5) || !(er >= -0.5 && er <= 0.5)) {
+                fprintf(stderr, "tirefm_sim: --brake-gain-error: `%s` is not F,R with each in -0.5..0.5\n", v);
+                return 2;
+            }
+            o.brake_gain_error[0] = ef;
+            o.brake_gain_error[1] = er;
         } else if (strcmp(a, "--if") == 0 && i + 1 < argc) {
             o.iface = argv[++i];
         } else if (strcmp(a, "--substeps") == 0 && i + 1 < argc) {
@@ -416,9 +442,11 @@ int main(int argc, char **argv)
     }
     fprintf(json, "{\"model\": \"%s\", \"combine\": \"%s\", \"tire\": \"%s\", "
                   "\"truth\": {\"kind\": \"%s\", \"file\": \"%s\", \"pressure_kpa\": %.1f}, "
-                  "\"tables\": {\"source\": \"%s\", \"tire_id\": \"%s\"}, \"scenarios\": [",
+                  "\"tables\": {\"source\": \"%s\", \"tire_id\": \"%s\"}, "
+                  "\"sensors\": {\"brake_gain_error\": [%.3f, %.3f]}, \"scenarios\": [",
             tfm_app_opt_model_name((uint32_t)o.model), tfm_app_opt_combine_name((uint32_t)o.combine), o.tire, truth_kind, o.tire,
-            o.pressure_kpa, o.tables != NULL ? o.tables : "built-in", tables_id);
+            o.pressure_kpa, o.tables != NULL ? o.tables : "built-in", tables_id, o.brake_gain_error[0],
+            o.brake_gain_error[1]);
 
     if (o.iface != NULL) {
         printf("tirefm_sim: truth tire %s at %.0f kPa, ECU in the loop on %s (real time)\n\n", o.tire, o.pressure_kpa, o.iface);
