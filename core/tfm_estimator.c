@@ -246,6 +246,8 @@ EST_PHASE static int32_t est_wheel_inputs(const tfm_est_t *est, const tfm_est_in
     if (est->cfg.velocity_source == (uint32_t)TFM_EST_VEL_VEHICLE) {
         /* the vehicle inputs' flags (their clamped values: est_wheel_velocity) */
         vx = clamp_in(in->vehicle_vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16,
+                      TFM_IN_VEH_VX, &clamped) +
+             clamp_in(in->axle_dvx_q16[w >> 1u], -TFM_EST_AXLE_DVX_MAX_Q16, TFM_EST_AXLE_DVX_MAX_Q16,
                       TFM_IN_VEH_VX, &clamped);
         (void)clamp_in(in->vehicle_vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16,
                        TFM_IN_VEH_VY, &clamped);
@@ -390,7 +392,9 @@ static inline void est_wheel_velocity(const tfm_est_config_t *cfg, const tfm_est
         int32_t cs;
         int32_t steer = clamp_in(iw->steer_q16, -TFM_EST_STEER_MAX_Q16, TFM_EST_STEER_MAX_Q16,
                                  TFM_IN_STEER, clamped);
-        int32_t vvx = est_clamp(in->vehicle_vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16);
+        /* the vehicle speed at the time of this axle's wheel speeds (|.| <= 102 m/s) */
+        int32_t vvx = est_clamp(in->vehicle_vx_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16) +
+                      est_clamp(in->axle_dvx_q16[w >> 1u], -TFM_EST_AXLE_DVX_MAX_Q16, TFM_EST_AXLE_DVX_MAX_Q16);
         int32_t vvy = est_clamp(in->vehicle_vy_q16, -TFM_EST_SPEED_MAX_Q16, TFM_EST_SPEED_MAX_Q16);
         int32_t yaw = est_clamp(in->yaw_rate_q16, -TFM_EST_YAW_MAX_Q16, TFM_EST_YAW_MAX_Q16);
         /* wheel-centre velocity in the vehicle frame: v + omega_z x r */

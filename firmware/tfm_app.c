@@ -304,6 +304,41 @@ TFM_APP_NOINLINE static void map_torque_inputs(tfm_app_t *app)
     vi->valid &= ~(TFM_VSE_IN_AX & ~torques_ok);
 }
 
+/* The vehicle speed's change from the time of VehicleSpeed to the time of
+ * each axle's wheel speeds (the estimator's axle_dvx_q16, m/s, Q16.16):
+ * the slips compare each wheel speed with the vehicle speed of the same
+ * instant, and the three arrive in different frames (TFM_WheelSpeedFront,
+ * ...Rear and TFM_VehicleMotion in the 1 ms slots 0, 1 and 2 of the 10 ms
+ * schedule): at the output cycle, right after the front wheel speeds,
+ * VehicleSpeed is 8 ms older than they are and 1 ms newer than the rear
+ * ones, and braking at 3.5 m/s^2 that is 0.028 m/s, a slip error of 0.003
+ * at 10 m/s, 15 % of the force in the linear range.  For axle a:
+ * ax (t_a - t_v), t_a the commit time of its wheel-speed frame, t_v that of
+ * TFM_VehicleMotion (the cycles they were received in), the difference
+ * clamped to +-TFM_APP_VX_ALIGN_MAX_US and taken in 0.1 ms steps (truncated),
+ * ax the LongAccel of TFM_Accel (m/s^2, Q16.16, clamped to +-100) when ax_ok,
+ * else 0.  32-bit arithmetic (|ax dt| <= 6553600 x 200 < 2^31), rounded half
+ * away from zero. */
+static int32_t clamp_abs_s32(int32_t x, int32_t lim)
+{
+    return (x > lim) ? lim : ((x < -lim) ? -lim : x);
+}
+
+static void axle_speed_offsets(const tfm_app_t *app, int32_t ax_q16, uint32_t ax_ok, int32_t dvx_q16[2])
+{
+    static const uint32_t speed_slot[2] = {TFM_CAN_WHEEL_SPEED_FRONT_RX_SLOT, TFM_CAN_WHEEL_SPEED_REAR_RX_SLOT};
+    const uint32_t t_v = app->rx.slots[TFM_CAN_VEHICLE_MOTION_RX_SLOT].last_good_us;
+    const int32_t ax = clamp_abs_s32(ax_q16, 100 * 65536);
+    for (uint32_t a = 0u; a < 2u; a++) {
+        /* the modulo-2^32 difference read as signed */
+        const int32_t d_us = clamp_abs_s32((int32_t)(app->rx.slots[speed_slot[a]].last_good_us - t_v),
+                                           TFM_APP_VX_ALIGN_MAX_US);
+        const int32_t num = ax * (d_us / 100); /* Q16.16 x 0.1 ms */
+        const int32_t dv = (num >= 0) ? ((num + 5000) / 10000) : -((5000 - num) / 10000);
+        dvx_q16[a] = (int32_t)((uint32_t)dv & mask_if(ax_ok));
+    }
+}
+
 /* Decode the supervised inputs into the estimator's input struct: the raw
  * values the receive supervision decoded and committed (tfm_can_rx_committed:
  * all zero for an INVALID message), converted to the estimator's Q formats. */
@@ -368,8 +403,10 @@ TFM_APP_NOINLINE static void map_inputs(tfm_app_t *app)
         in->vehicle_valid &= ~((uint32_t)TFM_IN_VEH_VX & mask_if(ok & (uint32_t)a->vx_unavailable));
         vi->ax_q16 = tfm_app_accel_long_accel_q16(a->long_accel);
         vi->ay_q16 = tfm_app_accel_lat_accel_q16(a->lat_accel);
-        vi->valid |= (TFM_VSE_IN_AX & mask_if(ok & (uint32_t)(a->qual_ax >= QUAL_USABLE_MIN))) |
+        const uint32_t ax_ok = ok & (uint32_t)(a->qual_ax >= QUAL_USABLE_MIN);
+        vi->valid |= (TFM_VSE_IN_AX & mask_if(ax_ok)) |
                      (TFM_VSE_IN_AY & mask_if(ok & (uint32_t)(a->qual_ay >= QUAL_USABLE_MIN)));
+        axle_speed_offsets(app, vi->ax_q16, ax_ok, in->axle_dvx_q16);
     }
     /* wheel loads */
     {
@@ -454,6 +491,10 @@ TFM_APP_NOINLINE static void merge_estimates(tfm_app_t *app)
     const uint32_t vx_ext = mask_if((in->vehicle_valid & (uint32_t)TFM_IN_VEH_VX) != 0u);
     const uint32_t vy_ext = mask_if((in->vehicle_valid & (uint32_t)TFM_IN_VEH_VY) != 0u);
     in->vehicle_vx_q16 = (int32_t)(((uint32_t)in->vehicle_vx_q16 & vx_ext) | ((uint32_t)vo->v_ref_q16 & ~vx_ext));
+    /* the reference speed is computed from the latest wheel speeds every
+     * cycle: not moved */
+    in->axle_dvx_q16[0] = (int32_t)((uint32_t)in->axle_dvx_q16[0] & vx_ext);
+    in->axle_dvx_q16[1] = (int32_t)((uint32_t)in->axle_dvx_q16[1] & vx_ext);
     in->vehicle_vy_q16 = (int32_t)(((uint32_t)in->vehicle_vy_q16 & vy_ext) | ((uint32_t)vo->vy_q16 & ~vy_ext));
     in->vehicle_valid |= ((uint32_t)TFM_IN_VEH_VX | (uint32_t)TFM_IN_VEH_VY) & wheels_ok;
     app->vx_estimated = (uint8_t)(wheels_ok & ~vx_ext & 1u);

@@ -57,8 +57,11 @@
  * Sources (what a car's bus does not carry is estimated, core/tfm_vse.h;
  * the external values are optional hints, used when valid):
  *   vehicle speed  TFM_VehicleMotion VehicleSpeed when QualMotion is usable
- *                  and TFM_Accel VxUnavailable is 0, else the reference speed
- *                  VRef (invalid only while no wheel speed is plausible);
+ *                  and TFM_Accel VxUnavailable is 0 (for each axle's slips
+ *                  moved with LongAccel, when QualAx is usable, to the time
+ *                  of that axle's wheel-speed frame: the estimator's
+ *                  axle_dvx_q16), else the reference speed VRef (invalid only
+ *                  while no wheel speed is plausible);
  *   lateral speed  TFM_Accel LatSpeed with QualVy usable, else the observer's
  *                  vy;
  *   wheel loads    the load model (static + load transfer of ax, ay), or the
@@ -157,6 +160,9 @@ extern "C" {
 #define TFM_APP_MU_VEHICLE_TOL_Q16 9830   /* 0.15 */
 #define TFM_APP_MU_AXLE_TOL_Q16    19661  /* 0.3 */
 #define TFM_APP_MU_TRANSIT_MARGIN_Q16 65536 /* 1 m, m Q16.16 */
+/** Largest time difference (us) between VehicleSpeed and an axle's wheel
+ *  speeds that the vehicle speed is moved by (two frame periods). */
+#define TFM_APP_VX_ALIGN_MAX_US 20000
 
 /** Differential of the driven axles (tfm_app_config_t.differential). */
 enum {

@@ -245,6 +245,8 @@ static void each_input_is_clamped_and_flagged(void **st)
             {TFM_IN_VY, &w->vy_q16, -TFM_EST_SPEED_MAX_Q16 - 1, -TFM_EST_SPEED_MAX_Q16},
             {TFM_IN_STEER, &w->steer_q16, TFM_EST_STEER_MAX_Q16 + 1, TFM_EST_STEER_MAX_Q16},
             {TFM_IN_VEH_VX, &in.vehicle_vx_q16, INT32_MAX, TFM_EST_SPEED_MAX_Q16},
+            {TFM_IN_VEH_VX, &in.axle_dvx_q16[0], TFM_EST_AXLE_DVX_MAX_Q16 + 1, TFM_EST_AXLE_DVX_MAX_Q16},
+            {TFM_IN_VEH_VX, &in.axle_dvx_q16[0], INT32_MIN, -TFM_EST_AXLE_DVX_MAX_Q16},
             {TFM_IN_VEH_VY, &in.vehicle_vy_q16, INT32_MIN, -TFM_EST_SPEED_MAX_Q16},
             {TFM_IN_YAW_RATE, &in.yaw_rate_q16, TFM_EST_YAW_MAX_Q16 + 1, TFM_EST_YAW_MAX_Q16},
         };
@@ -748,6 +750,49 @@ static void vehicle_mode_matches_reference(void **st)
     }
 }
 
+/* The axle offsets of the vehicle speed (axle_dvx_q16): each axle's wheels
+ * give exactly the outputs of a vehicle speed moved by its offset, the other
+ * axle's are unchanged. */
+static void axle_speed_offset_moves_that_axle_only(void **st)
+{
+    (void)st;
+    tfm_est_t est;
+    tfm_est_config_t cfg;
+    tfm_est_default_config(&cfg);
+    cfg.velocity_source = TFM_EST_VEL_VEHICLE;
+    init_cfg(&est, &cfg);
+    for (uint32_t axle = 0u; axle < 2u; axle++) {
+        for (int i = 0; i < 20; i++) {
+            tfm_est_input_t in;
+            tfm_est_output_t moved, same, plain;
+            nominal_input(&in);
+            in.yaw_rate_q16 = q16(0.2);
+            for (int w = 0; w < 4; w++) {
+                in.wheel[w].steer_q16 = w < 2 ? q16(0.05) : 0;
+                in.wheel[w].omega_q16 = q16(20.0 / 0.31 * (1.0 - 0.01 * w));
+            }
+            const int32_t d = q16(-0.1 + 0.01 * i);
+            in.axle_dvx_q16[axle] = d;
+            tfm_est_reset(&est);
+            tfm_est_step(&est, &in, &moved);
+            in.axle_dvx_q16[axle] = 0;
+            tfm_est_reset(&est);
+            tfm_est_step(&est, &in, &plain);
+            in.vehicle_vx_q16 += d;
+            tfm_est_reset(&est);
+            tfm_est_step(&est, &in, &same);
+            for (uint32_t w = 0u; w < 4u; w++) {
+                const tfm_est_wheel_output_t *ref = ((w >> 1u) == axle) ? &same.wheel[w] : &plain.wheel[w];
+                assert_int_equal(moved.wheel[w].fx_q12, ref->fx_q12);
+                assert_int_equal(moved.wheel[w].fy_q12, ref->fy_q12);
+                assert_int_equal(moved.wheel[w].slip_ratio_q16, ref->slip_ratio_q16);
+                assert_int_equal(moved.wheel[w].clamped_inputs, 0u);
+            }
+            assert_true(d == 0 || moved.wheel[2u * axle].slip_ratio_q16 != plain.wheel[2u * axle].slip_ratio_q16);
+        }
+    }
+}
+
 /* A forged blob (valid CRC, structure fine, physically absurd values: the
  * host tools load blobs without the ECU's range policy) with the largest
  * cornering and camber stiffnesses its int16 tables can hold, at the
@@ -886,6 +931,7 @@ int main(void)
         cmocka_unit_test(calibration_switch_at_step_boundary),
         cmocka_unit_test(vehicle_mode_matches_reference),
         cmocka_unit_test(outputs_peak_and_stiffness),
+        cmocka_unit_test(axle_speed_offset_moves_that_axle_only),
         cmocka_unit_test(forged_extreme_stiffness_saturates),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -1263,6 +1263,60 @@ static void injected_mu_wheels_mid_drive_is_not_believed(void **state)
     assert_int_equal(g.app.mu_implausible, 1);
 }
 
+/* The vehicle speed moved to the time of each axle's wheel speeds: the
+ * frames in the bus schedule of a real car (one input message per 1 ms slot:
+ * TFM_WheelSpeedFront at cycle % 10 == 0, ...Rear at 1, TFM_VehicleMotion at
+ * 2, TFM_Accel at 3, ...), braking at LongAccel -8 m/s^2 with VehicleSpeed
+ * 21 m/s.  VehicleSpeed itself is passed as received; the estimator adds
+ * ax (t_axle - t_vx) per axle (axle_dvx_q16), 0 when all arrive in one cycle
+ * or LongAccel is not valid. */
+static void fx_cycle_scheduled(fx_t *x)
+{
+    const uint32_t slot = x->app.cycle % 10u;
+    if (slot < STIM_ALL_MESSAGES && ((x->inputs_on >> slot) & 1u) != 0u) {
+        tfm_can_frame_t f = stim_frame(&x->stim, slot, &x->v);
+        tfm_can_rx_result_t r = tfm_app_receive(&x->app, &f);
+        assert_true(r == TFM_CAN_RX_ACCEPTED || r == TFM_CAN_RX_SYNC || r == TFM_CAN_RX_PROBATION);
+    }
+    x->ntx = tfm_app_cycle(&x->app, x->tx);
+}
+
+static void assert_axle_offsets(const fx_t *x, int32_t front_q16, int32_t rear_q16)
+{
+    const tfm_est_input_t *in = tfm_app_inputs(&x->app);
+    assert_int_equal(in->vehicle_vx_q16, 1376256); /* 21 m/s, as received */
+    assert_int_equal(in->axle_dvx_q16[0], front_q16);
+    assert_int_equal(in->axle_dvx_q16[1], rear_q16);
+}
+
+static void vehicle_speed_is_aligned_with_each_axle(void **state)
+{
+    (void)state;
+    fx_init(&g);
+    braking_values(&g);
+    fx_run(&g, 300); /* every input once, the same cycle: no difference in time */
+    assert_axle_offsets(&g, 0, 0);
+    for (uint32_t n = 0; n < 300u; n++) {
+        fx_cycle_scheduled(&g);
+    }
+    while ((g.app.cycle % 10u) != 0u) {
+        fx_cycle_scheduled(&g);
+    }
+    /* -8 m/s^2 x 65536 x dt: 8 ms -4194.304, -1 ms 524.288, 9 ms -4718.592, -2 ms 1048.576 */
+    fx_cycle_scheduled(&g); /* the front wheel speeds arrive: 8 ms after VehicleSpeed, the rear 1 ms before */
+    assert_axle_offsets(&g, -4194, 524);
+    fx_cycle_scheduled(&g); /* the rear ones: 9 ms after VehicleSpeed */
+    assert_axle_offsets(&g, -4194, -4719);
+    fx_cycle_scheduled(&g); /* VehicleSpeed: 2 ms and 1 ms after the wheel speeds */
+    assert_axle_offsets(&g, 1049, 524);
+    g.v.qual_ax = 0u; /* LongAccel Invalid: no offset */
+    for (uint32_t n = 0; n < 10u; n++) {
+        fx_cycle_scheduled(&g);
+    }
+    assert_int_equal(g.app.cycle % 10u, 3u);
+    assert_axle_offsets(&g, 0, 0);
+}
+
 /* A second sender of TFM_WheelLoads 0.3 ms ahead of (here: in the same 1 ms
  * cycle as) every genuine frame: detected, the input INVALID (TimeoutWheelLoads,
  * SecondSenders, SecondSenderMask) within 100 ms. */
@@ -1398,6 +1452,7 @@ int main(void)
         cmocka_unit_test(init_refuses_null),
         cmocka_unit_test(deterministic),
         cmocka_unit_test(injected_mu_wheels_mid_drive_is_not_believed),
+        cmocka_unit_test(vehicle_speed_is_aligned_with_each_axle),
         cmocka_unit_test(second_sender_escalates_to_a_supervision_fault),
         cmocka_unit_test(second_sender_on_the_last_input_slot),
         cmocka_unit_test(dbc_stated_start_values_match_the_ecu),
