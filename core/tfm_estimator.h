@@ -131,13 +131,13 @@ typedef struct {
     int32_t vehicle_vy_q16;   /**< vehicle lateral speed, m/s, Q16.16, +-100 */
     int32_t yaw_rate_q16;     /**< rad/s, Q16.16, +-10, + counter-clockwise seen from above */
     uint32_t vehicle_valid;   /**< TFM_IN_VEH_VX | TFM_IN_VEH_VY | TFM_IN_YAW_RATE bits */
-    /** Vehicle mode: added to vehicle_vx_q16 for the wheels of the front (0)
-     *  and rear (1) axle, so that each wheel's slip compares its speed with
-     *  the vehicle speed of the same instant when the axle's wheel speeds were
-     *  measured at another time than vehicle_vx_q16 (0: the same time), m/s,
-     *  Q16.16, +-TFM_EST_AXLE_DVX_MAX_Q16 (clamped and flagged as TFM_IN_VEH_VX);
-     *  valid with vehicle_vx_q16. */
-    int32_t axle_dvx_q16[2];
+    /* Vehicle mode: axle_dvx_q16[a] is added to vehicle_vx_q16 for the wheels
+     * of the front (a = 0) and rear (1) axle, so that each wheel's slip
+     * compares its speed with the vehicle speed of the same instant when the
+     * axle's wheel speeds were measured at another time than vehicle_vx_q16
+     * (0: the same time); clamped to +-TFM_EST_AXLE_DVX_MAX_Q16 and flagged as
+     * TFM_IN_VEH_VX; valid with vehicle_vx_q16. */
+    int32_t axle_dvx_q16[2];  /**< vehicle speed at the axle's wheel-speed time - vehicle_vx_q16, m/s, Q16.16, +-2 */
 } tfm_est_input_t;
 
 /** Per-wheel outputs. All zero (except the status words) when an input is invalid. */

@@ -93,7 +93,9 @@ def eval_outputs(tool, blob_path, vals):
     lines = ['wheel,omega_rad_s,vx_m_s,vy_m_s,fz_n,camber_rad,pressure_kpa,mu_road']
     for w, W in enumerate(WHEELS):
         d = q(vals['in.%s.steer_q16' % W], 16)
-        vxv, vyv = vx - yaw * y[w], vy + yaw * x[w]
+        # the vehicle speed at the time of this axle's wheel speeds (axle_dvx_q16)
+        dvx = q(vals['in.%s.axle_dvx_q16' % ('front' if w < 2 else 'rear')], 16)
+        vxv, vyv = vx + dvx - yaw * y[w], vy + yaw * x[w]
         lines.append('%d,%.6f,%.6f,%.6f,%.3f,%.6f,%.4f,%.6f' % (
             w, q(vals['in.%s.omega_q16' % W], 16), vxv * math.cos(d) + vyv * math.sin(d),
             vyv * math.cos(d) - vxv * math.sin(d), q(vals['in.%s.fz_q12' % W], 12), q(vals['in.%s.camber_q16' % W], 16),

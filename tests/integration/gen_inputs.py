@@ -139,7 +139,9 @@ def state(t):
         kr = -0.02 - tri(tb, 0.090, 0.05)
         ax, transfer = -6.0, 400.0
     else:
-        vx, kf, kr, ax, transfer = 13.0, -0.02, -0.01, -1.0, 100.0
+        # steady: a constant speed, so no longitudinal acceleration (the ECU
+        # moves VehicleSpeed with LongAccel to each axle's wheel-speed time)
+        vx, kf, kr, ax, transfer = 13.0, -0.02, -0.01, 0.0, 100.0
     steer = tri(t, 0.8, 0.02) - 0.01 if t < 3.6 else 0.04
     yaw = vx * steer / 2.7
     mu = 1.0 if t < 2.0 else 0.5

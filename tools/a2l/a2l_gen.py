@@ -169,6 +169,8 @@ def measured(path):
     p = path
     if p[0] == 'in' and p[1] == 'wheel':
         return 'in.%s.%s' % (WHEELS[int(p[2])], p[3])
+    if p[0] == 'in' and len(p) == 3:
+        return 'in.%s.%s' % (('front', 'rear')[int(p[2])], p[1])  # the per-axle inputs
     if p[0] == 'in':
         return 'in.' + p[1]
     if p[0] == 'out' and p[1] == 'wheel':
@@ -276,7 +278,7 @@ def generate(a):
         name = measured(path)
         if name is None or dt not in LIMITS:
             continue
-        leaf = path[-1]
+        leaf = [p for p in path if not p.isdigit()][-1]  # an array element: its array's name
         c = comments.get(leaf, leaf)
         unit = unit_of(c)
         frac = qformat(leaf)
