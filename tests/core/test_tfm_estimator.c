@@ -714,14 +714,20 @@ static void calibration_switch_at_step_boundary(void **st)
     tfm_synth_free(&s3);
 }
 
+/* The default configuration with the velocity from the vehicle inputs. */
+static void init_vehicle_mode(tfm_est_t *est, tfm_est_config_t *cfg)
+{
+    tfm_est_default_config(cfg);
+    cfg->velocity_source = TFM_EST_VEL_VEHICLE;
+    init_cfg(est, cfg);
+}
+
 static void vehicle_mode_matches_reference(void **st)
 {
     (void)st;
     tfm_est_t est;
     tfm_est_config_t cfg;
-    tfm_est_default_config(&cfg);
-    cfg.velocity_source = TFM_EST_VEL_VEHICLE;
-    init_cfg(&est, &cfg);
+    init_vehicle_mode(&est, &cfg);
     for (int i = 0; i < 200; i++) {
         tfm_est_input_t in;
         tfm_est_output_t out;
@@ -758,9 +764,7 @@ static void axle_speed_offset_moves_that_axle_only(void **st)
     (void)st;
     tfm_est_t est;
     tfm_est_config_t cfg;
-    tfm_est_default_config(&cfg);
-    cfg.velocity_source = TFM_EST_VEL_VEHICLE;
-    init_cfg(&est, &cfg);
+    init_vehicle_mode(&est, &cfg);
     for (uint32_t axle = 0u; axle < 2u; axle++) {
         for (int i = 0; i < 20; i++) {
             tfm_est_input_t in;
