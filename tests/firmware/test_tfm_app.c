@@ -1315,6 +1315,18 @@ static void vehicle_speed_is_aligned_with_each_axle(void **state)
     }
     assert_int_equal(g.app.cycle % 10u, 3u);
     assert_axle_offsets(&g, 0, 0);
+    g.v.qual_ax = 3u;
+    g.v.vx_unavailable = 1u; /* no vehicle speed on the bus: the reference speed, never moved */
+    for (uint32_t n = 0; n < 10u; n++) {
+        fx_cycle_scheduled(&g);
+    }
+    assert_int_equal(tfm_app_inputs(&g.app)->axle_dvx_q16[0], 0);
+    assert_int_equal(tfm_app_inputs(&g.app)->axle_dvx_q16[1], 0);
+    g.v.vx_unavailable = 0u; /* and back: moved again */
+    for (uint32_t n = 0; n < 10u; n++) {
+        fx_cycle_scheduled(&g);
+    }
+    assert_axle_offsets(&g, 1049, 524);
 }
 
 /* A second sender of TFM_WheelLoads 0.3 ms ahead of (here: in the same 1 ms
