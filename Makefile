@@ -692,9 +692,11 @@ run: all deps-lut $(RUN_TIR_BLOB)
 
 # make bench-sim-mf: every scenario against the Magic Formula truth of RUN_TIR,
 # ECU tables (a) from the same .tir, (b) the built-in calibration, and (a) with
-# the truth on the bus (--mode truth-fed: the force estimate alone) ->
-# build/bench/mfsim_tir.json, mfsim_physical.json, mfsim_tir_truth_fed.json
-# (tirefm_sim's summary.json).
+# the truth on the bus (--mode truth-fed: the force estimate alone), the last
+# also with the table-curve model (--model table: the .tir's own curves instead
+# of Dugoff's shape) -> build/bench/mfsim_tir.json, mfsim_physical.json,
+# mfsim_tir_truth_fed.json, mfsim_tir_truth_fed_table.json (tirefm_sim's
+# summary.json).
 .PHONY: bench-sim-mf
 bench-sim-mf: $(BUILD)/host/bin/tirefm_sim $(RUN_TIR_BLOB)
 	@mkdir -p $(BUILD)/bench
@@ -708,6 +710,9 @@ bench-sim-mf: $(BUILD)/host/bin/tirefm_sim $(RUN_TIR_BLOB)
 	@$(BUILD)/host/bin/tirefm_sim --no-plots --mode truth-fed --out $(BUILD)/bench/sim/mf_tir_truth_fed \
 	    --plant-tire $(RUN_TIR) --tables $(RUN_TIR_BLOB) host_sim/scenarios/*.scn > /dev/null
 	@cp $(BUILD)/bench/sim/mf_tir_truth_fed/summary.json $(BUILD)/bench/mfsim_tir_truth_fed.json
+	@$(BUILD)/host/bin/tirefm_sim --no-plots --mode truth-fed --model table --out $(BUILD)/bench/sim/mf_tir_truth_fed_table \
+	    --plant-tire $(RUN_TIR) --tables $(RUN_TIR_BLOB) host_sim/scenarios/*.scn > /dev/null
+	@cp $(BUILD)/bench/sim/mf_tir_truth_fed_table/summary.json $(BUILD)/bench/mfsim_tir_truth_fed_table.json
 bench: bench-sim-mf
 
 clean:

@@ -484,9 +484,10 @@ def section_vse(tir):
     return "\n".join(out) + "\n"
 
 
-def section_mf_sim(tir, phys, tir_tf=None):
+def section_mf_sim(tir, phys, tir_tf=None, tir_tf_table=None):
     """Closed loop against the Magic Formula truth (make bench-sim-mf): tables from the .tir, and the built-in;
-    tir_tf: the same as tir with the truth on the bus (--mode truth-fed), when present."""
+    tir_tf: the same as tir with the truth on the bus (--mode truth-fed), when present; tir_tf_table: tir_tf
+    with the table-curve model (--model table), when present."""
     if tir is None:
         return missing("mfsim_tir.json", "make bench-sim-mf")
     tr = tir.get("truth", {})
@@ -495,17 +496,20 @@ def section_mf_sim(tir, phys, tir_tf=None):
            "tables (a) generated from the same `.tir` (`%s`), (b) the built-in calibration (`%s`, lut_gen's "
            "physical model of a 205 tire). RMS error in %% of mu Fz of the worst wheel (the 30 ms after a change "
            "of road friction left out); per wheel FL / FR / RL / RR for (a); mode estimated (the bus of a real car: "
-           "the ECU estimates speed, loads and friction)%s:" % (
+           "the ECU estimates speed, loads and friction)%s%s:" % (
                tr.get("file", "?"), num(tr.get("pressure_kpa"), 0), sim_label(tir),
                tir.get("tables", {}).get("tire_id", "?"),
                phys.get("tables", {}).get("tire_id", "?") if phys else "-",
                "; tf: (a) with the truth's speed, lateral speed, loads and friction on the bus (`--mode truth-fed`, "
-               "the force estimate alone)" if tir_tf else ""), ""]
+               "the force estimate alone)" if tir_tf else "",
+               "; tf table: the same with the table-curve model (`--model table`: the forces from the `.tir`'s own "
+               "curves instead of Dugoff's shape)" if tir_tf_table else ""), ""]
     rows = []
     for i, s in enumerate(tir["scenarios"]):
         p = phys["scenarios"][i] if phys else None
         t = tir_tf["scenarios"][i] if tir_tf else None
-        if (p is not None and p["name"] != s["name"]) or (t is not None and t["name"] != s["name"]):
+        tt = tir_tf_table["scenarios"][i] if tir_tf_table else None
+        if any(x is not None and x["name"] != s["name"] for x in (p, t, tt)):
             raise ValueError("mfsim JSON files list different scenarios")
         launch = s["stop_distance_m"] < 0
         row = [s["name"], "-" if launch else num(s["stop_distance_m"], 1), num(s["fx_rms_pct_mu_fz"], 1),
@@ -518,11 +522,15 @@ def section_mf_sim(tir, phys, tir_tf=None):
             row += [num(t["fx_rms_pct_mu_fz"], 1), num(t["fy_rms_pct_mu_fz"], 1),
                     " / ".join(num(v, 1) for v in t["fx_rms_pct_mu_fz_wheels"]),
                     " / ".join(num(v, 1) for v in t["fy_rms_pct_mu_fz_wheels"])]
+        if tir_tf_table:
+            row += [num(tt["fx_rms_pct_mu_fz"], 1), num(tt["fy_rms_pct_mu_fz"], 1)]
         rows.append(row)
     head = ["scenario", "(a) stop m", "(a) Fx", "(a) Fx al", "(a) Fy", "(a) Fx per wheel", "(a) Fy per wheel",
             "(b) Fx", "(b) Fy"]
     if tir_tf:
         head += ["(a) tf Fx", "(a) tf Fy", "(a) tf Fx per wheel", "(a) tf Fy per wheel"]
+    if tir_tf_table:
+        head += ["(a) tf table Fx", "(a) tf table Fy"]
     out.append(table(head, rows, "l" + "r" * (len(head) - 1)))
     return "\n".join(out) + "\n"
 
@@ -532,7 +540,8 @@ SIM_ORDER = ["sim_dugoff.json", "sim_dugoff_native.json", "sim_gim.json", "sim_t
 
 def render(json_dir):
     names = ["foundation.json", "core.json", "vse.json", "app.json", "can.json", "lut_gen.json", "bench.json",
-             "mfsim_tir.json", "mfsim_physical.json", "mfsim_tir_truth_fed.json", "xcp.json", "secoc.json",
+             "mfsim_tir.json", "mfsim_physical.json", "mfsim_tir_truth_fed.json", "mfsim_tir_truth_fed_table.json",
+             "xcp.json", "secoc.json",
              "sig_peer.json"]
     d = {n: load(json_dir, n) for n in names}
     sim_files = sorted(n for n in os.listdir(json_dir) if n.startswith("sim_") and n.endswith(".json"))
@@ -567,7 +576,8 @@ def render(json_dir):
         ("Table generation (`lut_gen.json`, make bench-lut)", lambda: section_lut(d["lut_gen.json"])),
         ("Closed loop and estimator accuracy (`sim_*.json`, make bench-sim)", lambda: section_sim(sims)),
         ("Against a Magic Formula truth (`mfsim_*.json`, make bench-sim-mf)",
-         lambda: section_mf_sim(d["mfsim_tir.json"], d["mfsim_physical.json"], d["mfsim_tir_truth_fed.json"])),
+         lambda: section_mf_sim(d["mfsim_tir.json"], d["mfsim_physical.json"], d["mfsim_tir_truth_fed.json"],
+                                d["mfsim_tir_truth_fed_table.json"])),
         ("Estimation of speed, loads and friction (`mfsim_tir.json`, make bench-sim-mf)",
          lambda: section_vse(d["mfsim_tir.json"])),
     ]
