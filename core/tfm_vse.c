@@ -19,8 +19,9 @@
  *      also the accelerometer-bias update.
  * Parts (out-of-line functions, VSE_PHASE, in this order; make bench-vse
  * counts each): inputs (with the four loads), wheels_fast, vehicle (the
- * reference, the wheels' held outputs, free rolling), wheel_slot,
- * tfm_vse_mu_update, wheel_slot_end, lateral.
+ * mean wheel speed) with its reference, wheels_out (the slips and the
+ * wheels' held outputs) and free_rolling, wheel_slot, tfm_vse_mu_update,
+ * wheel_slot_end, lateral.
  *
  * Equations (tfm_vse.h names the methods and their sources):
  *  wheel speed at the CG:  v_i = Omega_i r_i (1 + delta^2/2 front) + r_yaw y_i
@@ -471,7 +472,7 @@ VSE_WHEEL static inline void select_wheel(const tfm_vse_t *est, const vse_work_t
 }
 
 /* Reference speed and its reciprocal (every step). */
-static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
+VSE_PHASE static void reference(tfm_vse_t *est, vse_work_t *wk, tfm_vse_output_t *out)
 {
     const uint32_t ax_valid = bit(wk->plausible, WK_AX_VALID);
     const int32_t ax = input_ax(est, wk, ax_valid);
@@ -555,6 +556,15 @@ VSE_WHEEL static inline void wheel_out(const tfm_vse_t *est, uint32_t w, const v
     o->radius_q28 = s->r_q28;
     o->mu_hat_q16 = s->mu_hat_q16;
     o->mu_conf_q16 = s->mu_conf_q16;
+}
+
+/* Every step: wheel_out of the four wheels. */
+VSE_PHASE static void wheels_out(const tfm_vse_t *est, const vse_work_t *wk, tfm_vse_output_t *out)
+{
+    wheel_out(est, 0u, wk, out);
+    wheel_out(est, 1u, wk, out);
+    wheel_out(est, 2u, wk, out);
+    wheel_out(est, 3u, wk, out);
 }
 
 /* Median of four (mean of the middle two), for the stuck-signal test. */
@@ -695,7 +705,7 @@ VSE_PHASE static void wheel_slot_end(tfm_vse_t *est, const vse_work_t *wk, tfm_v
 /* Free rolling and the accelerometer bias (ax through the same two stages
  * as Omega against the mean wheel acceleration; every step, the bias
  * update in slot 0). */
-static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vse_work_t *wk,
+VSE_PHASE static uint32_t free_rolling(tfm_vse_t *est, const tfm_vse_input_t *in, const vse_work_t *wk,
                              tfm_vse_output_t *out, uint32_t slot, uint32_t started_before)
 {
     const uint32_t n = est->cfg.filter_shift;
@@ -756,10 +766,7 @@ VSE_PHASE static void vehicle(tfm_vse_t *est, const tfm_vse_input_t *in, vse_wor
     const uint32_t slot = est->tick & (TFM_VSE_SLOTS - 1u);
     const uint32_t started_before = est->started;
     reference(est, wk, out);
-    wheel_out(est, 0u, wk, out);
-    wheel_out(est, 1u, wk, out);
-    wheel_out(est, 2u, wk, out);
-    wheel_out(est, 3u, wk, out);
+    wheels_out(est, wk, out);
     int32_t vsum = 0;
     for (uint32_t w = 0u; w < TFM_VSE_WHEELS; w++) {
         vsum += (int32_t)((uint32_t)wk->v_q16[w] >> 2);   /* v >= 0: its quarter by a shift */

@@ -3,8 +3,9 @@
 # 3,000 scripted steps of tests/target/vec_vse_script.h (tests/bench/bench_vse.c)
 #   - Cortex-M4 soft / hard float: exact instructions per step under qemu
 #     (tfm_icount plugin, tools/m4_icount), min and max, and min / max per slot
-#     of the 4-step round-robin schedule (core/tfm_vse.c): each slot's count
-#     must be constant over the test vectors (it may differ between slots)
+#     of the TFM_VSE_SLOTS-step schedule (core/tfm_vse.h, core/tfm_vse.c): each
+#     slot's count must be constant over the test vectors (it may differ
+#     between slots)
 #   - per part of the step (its out-of-line functions, VSE_PHASE in core/tfm_vse.c,
 #     and tfm_vse_mu_update): min / max instructions per step, hard float
 #   - stack: static worst case of tfm_vse_step (scripts/stack_bound.py,
@@ -21,6 +22,9 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 prog=tests/bench/bench_vse
 fail=0
+# the schedule's length, from the header
+nslots=$(sed -n 's/^#define TFM_VSE_SLOTS \([0-9]*\)u.*/\1/p' core/tfm_vse.h)
+[ -n "$nslots" ] || { echo "bench-vse: TFM_VSE_SLOTS not found in core/tfm_vse.h"; exit 1; }
 if ! "$build/host/$prog" >"$tmp/host.out" 2>"$tmp/host.err"; then
     echo "bench-vse: host program failed:"; cat "$tmp/host.err"; exit 1
 fi
@@ -38,11 +42,11 @@ for v in m4-soft m4-hard; do
     mx[$v]=$(awk '$1 == "window_total" { print $3 }' "$rep")
     # the parts: window_func NAME INSN_MIN INSN_MAX ... in the order of the step
     parts[$v]=$(awk '$1 == "window_func" { printf "%s%s %s %s", (n++ ? " " : ""), $2, $3, $4 }' "$rep")
-    # per slot of the schedule (step k is slot k mod 4, the bench starts at a reset): min max
-    slots[$v]=$(awk '{ s = (NR - 1) % 4; if (!(s in lo) || $1 < lo[s]) lo[s] = $1; if ($1 > hi[s]) hi[s] = $1 }
-                     END { for (s = 0; s < 4; s++) printf "%s%d %d", (s ? " " : ""), lo[s], hi[s] }' "$tmp/$v.win")
+    # per slot of the schedule (step k is slot k mod nslots, the bench starts at a reset): min max
+    slots[$v]=$(awk -v ns="$nslots" '{ s = (NR - 1) % ns; if (!(s in lo) || $1 < lo[s]) lo[s] = $1; if ($1 > hi[s]) hi[s] = $1 }
+                     END { for (s = 0; s < ns; s++) printf "%s%d %d", (s ? " " : ""), lo[s], hi[s] }' "$tmp/$v.win")
     read -r -a sl <<<"${slots[$v]}"
-    for s in 0 1 2 3; do
+    for ((s = 0; s < nslots; s++)); do
         if [ "${sl[$((2 * s))]}" != "${sl[$((2 * s + 1))]}" ]; then
             echo "bench-vse: $v: slot $s instruction count not constant (${sl[$((2 * s))]} .. ${sl[$((2 * s + 1))]})"; fail=1
         fi
@@ -67,6 +71,7 @@ cat >"$out/vse.json" <<JSON
   "m4_hard_insns_per_step_max": ${mx[m4-hard]},
   "m4_soft_insns_per_slot_min_max": [$(echo "${slots[m4-soft]}" | tr ' ' ',')],
   "m4_hard_insns_per_slot_min_max": [$(echo "${slots[m4-hard]}" | tr ' ' ',')],
+  "slots": $nslots,
   "m4_hard_insns_per_part_min_max": {$(echo "${parts[m4-hard]}" | awk '{ for (i = 1; i <= NF; i += 3) printf "%s\"%s\": [%s, %s]", (i > 1 ? ", " : ""), $i, $(i + 1), $(i + 2) }')},
   "stack_bytes_static_soft": ${st[m4-soft]},
   "stack_bytes_static_hard": ${st[m4-hard]},
@@ -82,10 +87,12 @@ printf '%-10s %12s %12s %14s\n' target "insns min" "insns max" "stack static"
 for v in m4-soft m4-hard; do
     printf '%-10s %12s %12s %14s\n' "$v" "${mn[$v]}" "${mx[$v]}" "${st[$v]} B"
 done
-printf '%s\n' "per slot of the 4-step schedule (min max): "
+printf '%s\n' "per slot of the $nslots-step schedule (min max): "
 for v in m4-soft m4-hard; do
     read -r -a sl <<<"${slots[$v]}"
-    printf '%-10s slot0 %s %s  slot1 %s %s  slot2 %s %s  slot3 %s %s\n' "$v" "${sl[@]}"
+    printf '%-10s' "$v"
+    for ((s = 0; s < nslots; s++)); do printf ' slot%d %s %s' "$s" "${sl[$((2 * s))]}" "${sl[$((2 * s + 1))]}"; done
+    printf '\n'
 done
 printf 'per part (m4-hard, min max): %s\n' "$(echo "${parts[m4-hard]}" | awk '{ for (i = 1; i <= NF; i += 3) printf "%s%s %s %s", (i > 1 ? ", " : ""), $i, $(i + 1), $(i + 2) }')"
 printf 'state %s B; host %s ns/step; goals <= 1500 insns/step, stack <= 256 B -> %s\n' "${state:-?}" "${host_ns:-?}" "$out/vse.json"
