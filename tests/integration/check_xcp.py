@@ -293,18 +293,25 @@ def main():
           % (change, worst, wv.get('snapshot_tries'), rv.get('snapshot_tries'),
              [wv.get('out.%s.status' % W) for W in WHEELS], [rv.get('out.%s.status' % W) for W in WHEELS]),
           '; '.join(detail[:4]))
-    # the frames on the bus: working values between the switches, reference before and after
-    # (frames with Status SafeValue, inputs timed out in a loaded guest, are left out)
+    # the frames on the bus: working values between the switches, reference before and after.
+    # Only frames with Status Valid are compared: an input that timed out in a loaded guest gives
+    # Degraded (e.g. the vehicle speed replaced by the reference speed) or SafeValue frames of other
+    # values; they must stay few (at most 5 % of the frames of the three windows)
     k1, kp, k2 = cal['switch_clock'], cal['pre_back_clock'], cal['back_clock']
+    left_out = [0, 0]
 
     def fx_set(lo, hi):
-        return {f['signals']['Fx'] for f in tx if f['name'] == 'TFM_ForcesFL' and lo <= f['cycle'] <= hi
-                and f['signals']['Status'] != 4}
+        fl = [f for f in tx if f['name'] == 'TFM_ForcesFL' and lo <= f['cycle'] <= hi]
+        left_out[0] += sum(1 for f in fl if f['signals']['Status'] != 2)
+        left_out[1] += len(fl)
+        return {f['signals']['Fx'] for f in fl if f['signals']['Status'] == 2}
     fx_b, fx_w, fx_r = fx_set(k0 - 500, k0), fx_set(k1 + 1, kp), fx_set(k2 + 1, 1 << 40)
     want_w = q(wv['out.FL.fx_q12'], 12)
-    check(len(fx_b) == 1 and fx_r == fx_b and len(fx_w) == 1 and fx_w != fx_b and abs(list(fx_w)[0] - want_w) <= 1.0,
-          'TFM_ForcesFL on the bus: Fx %s N before, %s N on the working page, %s N back on the reference' % (
-              sorted(fx_b), sorted(fx_w), sorted(fx_r)))
+    check(len(fx_b) == 1 and fx_r == fx_b and len(fx_w) == 1 and fx_w != fx_b and abs(list(fx_w)[0] - want_w) <= 1.0
+          and 20 * left_out[0] <= left_out[1],
+          'TFM_ForcesFL on the bus: Fx %s N before, %s N on the working page, %s N back on the reference '
+          '(Valid frames; %d of %d not Valid left out)' % (
+              sorted(fx_b), sorted(fx_w), sorted(fx_r), left_out[0], left_out[1]))
     print('xcp: %d checks failed' % len(FAILS) if FAILS else 'xcp: all checks passed')
     return 1 if FAILS else 0
 
