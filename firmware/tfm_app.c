@@ -319,20 +319,15 @@ TFM_APP_NOINLINE static void map_torque_inputs(tfm_app_t *app)
  * ax the LongAccel of TFM_Accel (m/s^2, Q16.16, clamped to +-100) when ax_ok,
  * else 0.  32-bit arithmetic (|ax dt| <= 6553600 x 200 < 2^31), rounded half
  * away from zero. */
-static int32_t clamp_abs_s32(int32_t x, int32_t lim)
-{
-    return (x > lim) ? lim : ((x < -lim) ? -lim : x);
-}
-
 static void axle_speed_offsets(const tfm_app_t *app, int32_t ax_q16, uint32_t ax_ok, int32_t dvx_q16[2])
 {
     static const uint32_t speed_slot[2] = {TFM_CAN_WHEEL_SPEED_FRONT_RX_SLOT, TFM_CAN_WHEEL_SPEED_REAR_RX_SLOT};
     const uint32_t t_v = app->rx.slots[TFM_CAN_VEHICLE_MOTION_RX_SLOT].last_good_us;
-    const int32_t ax = clamp_abs_s32(ax_q16, 100 * 65536);
+    const int32_t ax = tfm_clamp_s32(ax_q16, -100 * 65536, 100 * 65536);
     for (uint32_t a = 0u; a < 2u; a++) {
         /* the modulo-2^32 difference read as signed */
-        const int32_t d_us = clamp_abs_s32((int32_t)(app->rx.slots[speed_slot[a]].last_good_us - t_v),
-                                           TFM_APP_VX_ALIGN_MAX_US);
+        const int32_t d_us = tfm_clamp_s32((int32_t)(app->rx.slots[speed_slot[a]].last_good_us - t_v),
+                                           -TFM_APP_VX_ALIGN_MAX_US, TFM_APP_VX_ALIGN_MAX_US);
         const int32_t num = ax * (d_us / 100); /* Q16.16 x 0.1 ms */
         const int32_t dv = (num >= 0) ? ((num + 5000) / 10000) : -((5000 - num) / 10000);
         dvx_q16[a] = (int32_t)((uint32_t)dv & mask_if(ax_ok));
