@@ -203,6 +203,7 @@ void tfm_vse_reset(tfm_vse_t *est)
         est->vmax_q16 = -1;
         est->vspread_q16 = 0;
         est->vmean_q16 = 0;
+        (void)memset(&est->gentle, 0, sizeof est->gentle);
     }
 }
 
@@ -287,6 +288,16 @@ tfm_vse_status_t tfm_vse_recalibrate(tfm_vse_t *est, const tfm_blob_t *blob, con
         }
     }
     return st;
+}
+
+uint32_t tfm_vse_background(tfm_vse_t *est)
+{
+    uint32_t did = 0u;
+    if ((est != NULL) && (est->initialized == VSE_INITIALIZED) && (est->mu.cue_ready == 0u)) {
+        tfm_vse_mu_cue_build(&est->mu);
+        did = 1u;
+    }
+    return did;
 }
 
 /* ---- the step ------------------------------------------------------------ */
@@ -787,7 +798,8 @@ void tfm_vse_step(tfm_vse_t *est, const tfm_vse_input_t *in, tfm_vse_output_t *o
             vehicle(est, in, &wk, out);
             wheel_slot(est, in, &wk, out, &mi);
             const uint32_t fl = tfm_vse_mu_update(&est->mu, &est->cfg, &mi, &s->mu_hat_q16, &s->mu_conf_q16);
-            wheel_slot_end(est, &wk, out, fl);
+            const uint32_t fl_gentle = tfm_vse_mu_gentle(est, out);
+            wheel_slot_end(est, &wk, out, fl | fl_gentle);
             lateral(est, in, &wk, out);
             est->tick++;
         } else {

@@ -68,8 +68,16 @@
  *    low-friction road lowers mu_hat before it saturates (wet at the ABS's
  *    slip, dry -> ice) and never below the truth while the errors are within
  *    their bounds (the utilization cue: where the curve already depends on
- *    mu; below, the slip-slope regime of Gustafsson 1997, Automatica 33(6),
- *    where it does not, nothing lowers mu_hat).  Not while the wheel's
+ *    mu); (e) in gentle braking (|Fx|/Fz 0.15..0.45, 100..600 ms after
+ *    >= 200 ms of free rolling) the slip-slope cue of Gustafsson 1997,
+ *    Automatica 33(6), as the vehicle-level classification of Mueller,
+ *    Uchanski & Hedrick 2003, ASME JDSMC 125(4): the slip each wheel needs
+ *    (below its offset learnt in free rolling, the filter's lag removed)
+ *    against the curve table of mu ~0.6 and ~1.0 at its load, for the
+ *    force sum |Fx| / sum Fz from the accelerometer (less its free-rolling
+ *    value: bias and coast-down), interpolated to a mu that mu_hat moves
+ *    toward with a confidence of at most 0.375 (a weak cue; skipped while
+ *    the two wheels of an axle slip differently: split friction).  Not while the wheel's
  *    pressure reads ~0 with the driver braking (item 6's stuck-at-zero
  *    pattern: the force is unknown).  The confidence rises with each
  *    saturated sample or narrow bound (within a quarter of mu_hat of the
@@ -122,6 +130,7 @@ extern "C" {
 #define TFM_VSE_MU_GRID 33u          /**< friction-model grid over road mu / |Fx|/Fz: 0..2 in steps of 1/16 */
 #define TFM_VSE_SLIP_GRID 17u        /**< friction-model grid over |kappa|: 0..1 in steps of 1/16 */
 #define TFM_VSE_SLOTS 4u             /**< steps of the round-robin schedule (one wheel's slot work per step) */
+#define TFM_VSE_CUE_GRID 12u         /**< gentle-braking cue grid over |kappa|: 0..4.3 % in steps of 1/256 */
 
 /* ---- input validity bits (tfm_vse_input_t.valid) ----------------------- */
 #define TFM_VSE_IN_OMEGA(w)    ((uint32_t)1u << (uint32_t)(w))         /**< wheel speed of wheel w */
@@ -261,7 +270,28 @@ typedef struct {
     int32_t fz_ref_q12[2];     /**< the static loads the grids refer to, N, Q20.12 */
     int32_t mu_lo_q16;         /**< lowest / highest road friction of the tables, Q16.16 */
     int32_t mu_hi_q16;
+    /* the gentle-braking cue's curves (item 4 (e)): per axle at road mu
+     * cue_mu_q16[0] (~0.6) and [1] (~1.0), |kappa| = i/256 (0 .. 4.3 %) */
+    uint16_t cue_c0_q14[2][2][TFM_VSE_CUE_GRID]; /**< braking |Fx|/Fz x Fz_static / Fz_mean (the mean static load), Q2.14 */
+    uint16_t cue_c1_q14[2][2][TFM_VSE_CUE_GRID]; /**< d(|Fx| / Fz_mean) / dFz at the static load, per 1024 N, Q2.14 */
+    int32_t cue_mu_q16[2];     /**< the mu breakpoints nearest 0.6 and 1.0, Q16.16 */
+    uint32_t cue_ready;        /**< 1: the cue's grids belong to these tables (tfm_vse_background built them) */
 } tfm_vse_mu_model_t;
+
+/** The gentle-braking slip-slope cue (item 4 (e), tfm_vse_mu.c): what it
+ *  learns in free rolling and its sums over the window after it. */
+typedef struct {
+    int32_t ax0_q16;           /**< ax through the two stages in free rolling (coast-down and bias), m/s^2, Q16.16 */
+    int32_t inv_v0_q16;        /**< 1 / the reference speed in free rolling, s/m, Q16.16 */
+    uint32_t since;            /**< steps since free rolling (saturates) */
+    uint32_t learnt;           /**< free-rolling steps so far (saturates): the offsets are learnt from CUE_LEARN on */
+    int32_t kap0_q16[TFM_VSE_WHEELS]; /**< slip offset per wheel learnt in free rolling, Q16.16 */
+    int32_t dk_q16[TFM_VSE_WHEELS];   /**< each wheel's last slip below its offset, Q16.16 */
+    int32_t sum_f;             /**< window sums, Q16.16 each: vehicle |Fx|/Fz from ax, ... */
+    int32_t sum_lo;            /**< ... the curve at the wheel's slip and load at mu cue_mu_q16[0], ... */
+    int32_t sum_hi;            /**< ... and at mu cue_mu_q16[1] */
+    uint32_t n;                /**< samples in the sums */
+} tfm_vse_gentle_t;
 
 /** Per-wheel state. */
 typedef struct {
@@ -321,6 +351,7 @@ typedef struct {
     uint32_t all_slip_count;   /**< consecutive steps with every wheel slipping (saturates) */
     uint32_t still_count;      /**< consecutive steps with every wheel below 0.3 m/s */
     uint32_t free_count;       /**< consecutive steps without brake or drive torque */
+    tfm_vse_gentle_t gentle;   /**< the gentle-braking cue of the friction estimate */
     uint32_t initialized;
 } tfm_vse_t;
 
@@ -337,7 +368,9 @@ void tfm_vse_default_config(tfm_vse_config_t *cfg);
  * configuration.  On TFM_VSE_ERR_CONFIG *detail (may be NULL) names the
  * field: 1 mass, 2 a / L, 3 h, 4 t, 5 roll share, 6 J, 7 radius, 8 brake
  * gain, 9 driven axle, 10 nominal pressure, 11 C_r, 12 mu_init, 13 filter.
- * The blob's buffer is borrowed and must outlive est.
+ * The blob's buffer is borrowed and must outlive est.  The grids of the
+ * gentle-braking cue (item 4 (e)) are left to the next tfm_vse_background
+ * call: until then that cue does not act.
  */
 tfm_vse_status_t tfm_vse_init(tfm_vse_t *est, const tfm_blob_t *blob,
                               const tfm_vse_config_t *cfg, uint32_t *detail);
@@ -349,9 +382,20 @@ tfm_vse_status_t tfm_vse_init(tfm_vse_t *est, const tfm_blob_t *blob,
  * latched faults).  cfg is the configuration est was initialized with (its
  * zero radii take the new tables' rolling radius).  On TFM_VSE_ERR_TABLE est
  * is no longer initialized (the step does nothing until tfm_vse_init).
- * Off the step path; its cost is that of the init's table part.
+ * Off the step path; its cost is that of the init's table part.  As after
+ * tfm_vse_init, the gentle-braking cue waits for tfm_vse_background.
  */
 tfm_vse_status_t tfm_vse_recalibrate(tfm_vse_t *est, const tfm_blob_t *blob, const tfm_vse_config_t *cfg);
+
+/**
+ * The table work tfm_vse_init / tfm_vse_recalibrate leave for a background
+ * slice of its own (each part then stays within one slice's budget: the XCP
+ * page switch, make bench-xcp): the gentle-braking cue's grids of the
+ * current tables.  Returns 1 when it did that work, 0 when nothing was
+ * pending (est NULL or not initialized included).  Off the step path; call
+ * it between steps, never concurrently with tfm_vse_step.
+ */
+uint32_t tfm_vse_background(tfm_vse_t *est);
 
 /** Clear the dynamic state (filters, reference, radii, mu_hat, latched faults). */
 void tfm_vse_reset(tfm_vse_t *est);

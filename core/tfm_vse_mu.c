@@ -21,6 +21,12 @@
  * over +-12 kPa), computed once at init.
  *
  * Cost: two prelookups, eight bilinear reads of one mu slice, two divisions.
+ *
+ * The step's parts: tfm_vse_mu_update (items (a) to (d) of tfm_vse.h item 4)
+ * on the grids below, and tfm_vse_mu_gentle (item (e), the slip-slope cue of
+ * gentle braking, Gustafsson 1997 / Mueller, Uchanski and Hedrick 2003) on
+ * grids of the curve table at two road frictions, built by
+ * tfm_vse_mu_cue_build in a background slice of their own.
  */
 #include <stddef.h>
 #include <string.h>
@@ -529,4 +535,221 @@ uint32_t tfm_vse_mu_update(const tfm_vse_mu_model_t *m, const tfm_vse_config_t *
     return (upd * (uint32_t)TFM_VSE_W_MU_UPDATED) |
            ((upd & vse_gtr(mu_s, m->mu_hi_q16)) * (uint32_t)TFM_VSE_W_MU_ABOVE) |
            ((upd & vse_ltr(mu_s, m->mu_lo_q16)) * (uint32_t)TFM_VSE_W_MU_BELOW);
+}
+
+/* ---- the gentle-braking cue's grids (tfm_vse_mu_cue_build) -------------- */
+
+/* The mu node nearest target (Q16.16): its index into m->mu_bp. */
+static uint32_t nearest_mu_node(const tfm_vse_mu_model_t *m, int32_t target_q16)
+{
+    uint32_t best = 0u;
+    int32_t d_best = INT32_MAX;
+    for (uint32_t j = 0u; j < m->n_mu; j++) {
+        const int32_t d = tfm_sat_abs_s32(tfm_sat_sub_s32(tfm_convert_q(m->mu_bp[j], m->mu_frac, 16u), target_q16));
+        if (d < d_best) {
+            d_best = d;
+            best = j;
+        }
+    }
+    return best;
+}
+
+/* Axle a's curves of the gentle-braking cue (tfm_vse_mu_model_t.cue_c0_q14,
+ * cue_c1_q14) from the braking curve table the model holds, at the mu nodes
+ * jm[2], the static load fz (N, Q20.12), referred to the mean static load
+ * fz_mean_n (N).  At a mu node (no interpolation over mu) the table is
+ * bilinear in load and slip, so the curve at the static load and its load
+ * slope come from the two load nodes L, L + 1 of the interval holding fz,
+ * each read at the slip:
+ *   c(fz)          = v_L + (v_L+1 - v_L) f        (f the load fraction),
+ *   d(c Fz) / dFz  = c(fz) + fz (v_L+1 - v_L) / (Fz_L+1 - Fz_L)
+ * (exact for the bilinear table inside the interval).  Two 1-D reads per
+ * grid value, three divisions per axle. */
+VSE_MU_OUT_OF_LINE static void grid_cue(tfm_vse_mu_model_t *m, uint32_t a, const uint32_t jm[2], int32_t fz_mean_n)
+{
+    const int32_t fz = m->fz_ref_q12[a];
+    const uint32_t fz_u = (uint32_t)fz;                                      /* the static load, >= 0 */
+    const uint32_t fz_n_u = fz_u >> 12;
+    const int32_t fz_n = (int32_t)fz_n_u;
+    const tfm_axis_t *al = &m->load;
+    const uint32_t load_frac = (uint32_t)(m->load_shift + 12);               /* the axis's frac bits, 0 .. 24 */
+    const uint32_t slip_frac = (uint32_t)(m->slip_shift + 16);               /* 0 .. 30 */
+    const uint32_t curve_frac = 16u - m->curve_shift;                        /* the curve values' frac bits */
+    const int32_t fz_raw = tfm_clamp_s32(tfm_convert_q(fz, 12u, load_frac), al->breakpoints[0],
+                                         al->breakpoints[al->length - 1u]);
+    const tfm_prelookup_t pl = tfm_prelookup(al, fz_raw);
+    const int32_t fl = (int32_t)pl.fraction;                                 /* UQ0.16, 0 .. 65536 */
+    const int32_t span = tfm_max_s32(al->breakpoints[pl.index + 1u] - al->breakpoints[pl.index], 1);
+    /* Q16.16 factors: Fz / Fz_mean (c0), 1024 N / Fz_mean and fz / span of it (c1) */
+    const int32_t k0 = tfm_div_q(fz_n, fz_mean_n, 16u);
+    const int32_t ka = tfm_div_q(1024, fz_mean_n, 16u);
+    const int32_t kb = tfm_mul_q(tfm_div_q(fz_raw, span, 16u), ka, 16u);
+    const uint32_t plane = m->n_mu * m->n_slip;                              /* one load node's values */
+    for (uint32_t k = 0u; k < 2u; k++) {
+        const int16_t *row = &m->curve[0][((pl.index * m->n_mu) + jm[k]) * m->n_slip];
+        for (uint32_t i = 0u; i < TFM_VSE_CUE_GRID; i++) {
+            const tfm_prelookup_t ps = tfm_prelookup(&m->slip, tfm_convert_q((int32_t)i * 256, 16u, slip_frac));
+            const int32_t v0 = tfm_interp1_s16(row, &ps);                    /* the curve's Q format */
+            const int32_t dv = tfm_interp1_s16(&row[plane], &ps) - v0;
+            const int32_t c = v0 + tfm_mul_q(dv, fl, 16u);
+            const int32_t c0 = tfm_mul_q(c, k0, 16u);
+            const int32_t c1 = tfm_mul_q(c, ka, 16u) + tfm_mul_q(dv, kb, 16u);
+            m->cue_c0_q14[a][k][i] = (uint16_t)tfm_clamp_s32(tfm_convert_q(c0, curve_frac, 14u), 0, 65535);
+            m->cue_c1_q14[a][k][i] = (uint16_t)tfm_clamp_s32(tfm_convert_q(c1, curve_frac, 14u), 0, 65535);
+        }
+    }
+}
+
+void tfm_vse_mu_cue_build(tfm_vse_mu_model_t *m)
+{
+    /* the road frictions of the cue: the mu nodes nearest 0.6 and 1.0 (the
+     * wet and dry roads of Mueller, Uchanski and Hedrick 2003) */
+    const uint32_t jm[2] = {nearest_mu_node(m, 39322), nearest_mu_node(m, VSE_ONE_Q16)};
+    const uint32_t fz_sum = (uint32_t)m->fz_ref_q12[0] + (uint32_t)m->fz_ref_q12[1];   /* static loads, >= 0 */
+    const uint32_t fz_mean_u = fz_sum >> 13;
+    const int32_t fz_mean_n = tfm_max_s32((int32_t)fz_mean_u, 1);
+    for (uint32_t k = 0u; k < 2u; k++) {
+        m->cue_mu_q16[k] = tfm_convert_q(m->mu_bp[jm[k]], m->mu_frac, 16u);
+    }
+    for (uint32_t a = 0u; a < 2u; a++) {
+        grid_cue(m, a, jm, fz_mean_n);
+    }
+    m->cue_ready = 1u;
+}
+
+/* ---- the gentle-braking cue (item 4 (e) of tfm_vse.h) -------------------- */
+
+#define CUE_FROM_STEPS  100u     /* the window after free rolling: from 100 ms (force and slip settled) ... */
+#define CUE_TO_STEPS    600u     /* ... to 600 ms (the reference extrapolates ax meanwhile: its drift stays small,
+                                    and the speed, so the coast-down, changes little) */
+#define CUE_F_MIN_Q16   9830     /* vehicle |Fx|/Fz 0.15 .. */
+#define CUE_F_MAX_Q16   29491    /* .. 0.45: gentle braking (<= 3.9 m/s^2 = 0.40 g: Mueller et al. 2003) */
+#define CUE_DK_MIN_Q16  131      /* the wheel's slip below its offset 0.2 % .. */
+#define CUE_DK_MAX_Q16  2621     /* .. 4 % (the stable side of every road but ice) */
+#define CUE_N_MIN       64u      /* samples (256 ms) before the cue acts */
+#define CUE_LEARN       200u     /* free-rolling steps before the offsets count as learnt (ax0: 12 time constants) */
+#define CUE_SIDE_Q16    328      /* |dk - dk of the other wheel of the axle| <= 0.5 %: one road under the axle */
+#define CUE_CONF_Q16    24576    /* 0.375: the confidence of this weak cue (below the 0.5 of a bound) */
+#define CUE_SUM_SHIFT   9u       /* the sums (< 2^28: <= 501 samples of < 2^19) to < 2^19 before the ratio */
+#define INV_G_Q16       6683     /* 1 / 9.80665 m/s^2, s^2/m, Q16.16 */
+#define SINCE_SAT       60000u
+#define CUE_DFZ_MAX_Q12 (8191 * 4096) /* the load's departure from the static one held within +-8191 N */
+#define CUE_DEC_MAX_Q16 (16 * 65536)  /* decelerations held within +-16 m/s^2 */
+#define CUE_FREE_ROLL_BIT 6u          /* TFM_VSE_V_FREE_ROLL */
+
+/* 1 if x <= span as unsigned words (x = value - lo: lo <= value <= lo + span). */
+static inline uint32_t in_range(uint32_t x, uint32_t span) { return (x <= span) ? 1u : 0u; }
+
+/*
+ * The slip-slope cue of low utilisation (Gustafsson 1997, Automatica 33(6):
+ * the road is told by the slip a wheel needs for its force, kappa = f / k +
+ * delta, the offset delta learnt where f ~ 0; the vehicle-level
+ * classification of gentle braking of Mueller, Uchanski and Hedrick 2003,
+ * ASME JDSMC 125(4)).  Below the peak the curves of two roads differ only a
+ * little (at 3.5 m/s^2 the slip of mu 0.6 is ~8 % above that of mu 1 when
+ * the slip stiffness does not depend on the road, as in the Magic Formula:
+ * Pacejka 2012, sec. 4.3.2), so each measurement enters referred to free
+ * rolling, where its error is learnt:
+ *   f     = (a0 (v / v0)^2 - a) / g, a the accelerometer through the two
+ *           filter stages and a0 its value learnt in free rolling at the
+ *           reference speed v0 (the bias and the coast-down, taken as
+ *           aerodynamic, cancel; no brake gain enters): sum |Fx| / sum Fz;
+ *   dk_i  = delta_i - (kappa_i - d 2 tau / v), the slip of wheel i below its
+ *           offset delta_i learnt in free rolling (radius and reference
+ *           errors cancel), kappa_i taken at t - 2 tau against the reference
+ *           at t (d = the deceleration ax_bias - a: the wheel was faster by
+ *           d 2 tau then);
+ *   c_L, c_H = the curve table at the wheel's load and dk_i for the road
+ *           frictions mu_L ~ 0.6 and mu_H ~ 1.0 times the wheel's load over
+ *           the mean static load (the sums then compare with sum |Fx| /
+ *           sum Fz), from the init's grids (model_t.cue_c0_q14: 0.39 % of
+ *           slip apart; to first order in the load about the static one,
+ *           cue_c1_q14).
+ * From 100 to 600 ms after at least 200 ms of free rolling, while 0.15 <=
+ * f <= 0.45, 0.2 % <= dk_i <= 4 %, dk_i within 0.5 % of the other wheel of
+ * its axle (one road under the car: not split friction) and the wheel's gate
+ * open, the sums S_f, S_L, S_H of those values over the wheels' slots give
+ * the cue
+ *   mu_c = mu_H - (mu_H - mu_L) (S_H - S_f) / (S_H - S_L)
+ * (linear in the curve between the two roads, held within mu_H - 2 (mu_H -
+ * mu_L) .. mu_H + (mu_H - mu_L)); after 64 samples each slot moves its
+ * wheel's mu_hat a quarter of the way to mu_c and its confidence an eighth
+ * of the way to 0.375, while that confidence is at most 0.375 (a stronger
+ * cue's estimate stays).  After the window mu_hat holds (the confidence
+ * decays as item 4 says).  Four grid lookups, one hardware division; no
+ * loop.  Its error: at 3.5 m/s^2 the two roads'
+ * slips differ by ~0.15 %, so the cue rests on the slip offsets, the
+ * filter-lag correction and the coast-down term; hence its low confidence
+ * and that stronger cues (items (a) to (d)) override it.
+ */
+uint32_t tfm_vse_mu_gentle(tfm_vse_t *est, const tfm_vse_output_t *out)
+{
+    tfm_vse_gentle_t *g = &est->gentle;
+    const tfm_vse_mu_model_t *m = &est->mu;
+    const uint32_t w = est->tick & (TFM_VSE_SLOTS - 1u);
+    const uint32_t a = w >> 1;
+    tfm_vse_wheel_state_t *s = &est->w[w];
+    const uint32_t free_roll = (out->status >> CUE_FREE_ROLL_BIT) & 1u;    /* TFM_VSE_V_FREE_ROLL */
+    const int32_t a2 = est->a2_q16;                                          /* |.| <= 30 m/s^2 (< 2^21) */
+    g->ax0_q16 += vse_sel(free_roll, vse_asr(a2 - g->ax0_q16, 4u), 0);
+    g->inv_v0_q16 = vse_sel(free_roll, est->inv_v_q16, g->inv_v0_q16);
+    g->since = vse_usel(free_roll, 0u, vse_umin(g->since + 1u, SINCE_SAT));
+    g->learnt = vse_umin(g->learnt + free_roll, SINCE_SAT);
+    /* the coast-down at this speed: a0 (v / v0)^2 (aerodynamic drag) */
+    const uint32_t r = (uint32_t)vse_clamp(vse_mulr(out->v_ref_q16, g->inv_v0_q16, 16u), 0, VSE_ONE_Q16 - 1);
+    const int32_t r2 = (int32_t)((r * r) >> 16);                             /* Q16, < 1 */
+    const int32_t a0 = vse_mulr(g->ax0_q16, r2, 16u);
+    const int32_t dec = vse_clamp(a0 - a2, -CUE_DEC_MAX_Q16, CUE_DEC_MAX_Q16); /* < 2^20 */
+    const int32_t f = vse_asr(vse_asr(dec, 4u) * INV_G_Q16, 12u);           /* (a0 - a) / g, Q16: |product| < 2^29 */
+    /* the slip at the reference's instant: d 2 tau / v, 2 tau = 2^(n+1) ms,
+     * d = ax_bias - a the deceleration (>= 0) */
+    const int32_t d = vse_clamp(est->ax_bias_q16 - a2, 0, CUE_DEC_MAX_Q16);
+    const uint32_t two_tau_u = (1049u << est->cfg.filter_shift) >> 3u;   /* 2^(n+1) ms in s, Q16.16, <= 4196 */
+    const int32_t two_tau = (int32_t)two_tau_u;
+    const int32_t lag = vse_mulr(vse_asr(d, 5u) * two_tau, est->inv_v_q16, 27u);  /* d/32 2 tau < 2^28; inv_v <= 2^16 */
+    const int32_t kc = s->kappa_f_q16 - lag;                                 /* kappa_f -1 .. 4 */
+    g->kap0_q16[w] += vse_sel(free_roll, vse_asr(kc - g->kap0_q16[w], 3u), 0);
+    const int32_t dk = g->kap0_q16[w] - kc;                                  /* braking > 0, |.| < 2^18 */
+    const int32_t dk_other = g->dk_q16[w ^ 1u];
+    g->dk_q16[w] = dk;
+    const int32_t dkc = vse_clamp(dk, 0, CUE_DK_MAX_Q16);
+    /* the wheel's |Fx| / Fz_mean on the two roads' curves at its slip and
+     * load (first order in the load about the static one): the sums then
+     * compare with f = sum |Fx| / sum Fz */
+    const int32_t dfz = vse_asr(vse_clamp(s->fz_q12 - m->fz_ref_q12[a], -CUE_DFZ_MAX_Q12, CUE_DFZ_MAX_Q12), 12u); /* N */
+    const int32_t c_lo = (vse_grid(m->cue_c0_q14[a][0], TFM_VSE_CUE_GRID, dkc, 8u) * 4) +
+                         vse_asr(vse_grid(m->cue_c1_q14[a][0], TFM_VSE_CUE_GRID, dkc, 8u) * dfz, 8u); /* < 2^16 2^13 */
+    const int32_t c_hi = (vse_grid(m->cue_c0_q14[a][1], TFM_VSE_CUE_GRID, dkc, 8u) * 4) +
+                         vse_asr(vse_grid(m->cue_c1_q14[a][1], TFM_VSE_CUE_GRID, dkc, 8u) * dfz, 8u);
+    /* the ranges as one unsigned comparison each (x - lo <= hi - lo); steps
+     * < 2^16, f < 2^19, slips < 2^19 */
+    const uint32_t in_win = in_range(g->since - CUE_FROM_STEPS, CUE_TO_STEPS - CUE_FROM_STEPS) &
+                            (in_range(g->learnt, CUE_LEARN - 1u) ^ 1u);
+    const uint32_t take = in_win & (s->gate & 1u) & (m->cue_ready & 1u) &
+                          in_range((uint32_t)f - (uint32_t)CUE_F_MIN_Q16, (uint32_t)CUE_F_MAX_Q16 - (uint32_t)CUE_F_MIN_Q16) &
+                          in_range((uint32_t)dk - (uint32_t)CUE_DK_MIN_Q16, (uint32_t)CUE_DK_MAX_Q16 - (uint32_t)CUE_DK_MIN_Q16) &
+                          in_range(((uint32_t)dk - (uint32_t)dk_other) + (uint32_t)CUE_SIDE_Q16, 2u * (uint32_t)CUE_SIDE_Q16);
+    /* the sums: + the sample if taken, cleared in free rolling (masks) */
+    const uint32_t m_take = 0u - take;
+    const uint32_t m_keep = free_roll - 1u;
+    const uint32_t sf = ((uint32_t)g->sum_f + ((uint32_t)f & m_take)) & m_keep;
+    const uint32_t sl = ((uint32_t)g->sum_lo + ((uint32_t)c_lo & m_take)) & m_keep;
+    const uint32_t sh = ((uint32_t)g->sum_hi + ((uint32_t)c_hi & m_take)) & m_keep;
+    g->sum_f = (int32_t)sf;
+    g->sum_lo = (int32_t)sl;
+    g->sum_hi = (int32_t)sh;
+    g->n = (g->n + take) & m_keep;
+    /* mu_c = mu_H - (mu_H - mu_L) r, r = (S_H - S_f) / (S_H - S_L) within -1 .. 2 (Q10) */
+    const int32_t den = vse_max(vse_asr(g->sum_hi - g->sum_lo, CUE_SUM_SHIFT), 1);   /* < 2^19 */
+    const int32_t num = vse_clamp(vse_asr(g->sum_hi - g->sum_f, CUE_SUM_SHIFT), -den, 2 * den);
+    const uint32_t q = (((uint32_t)num + (uint32_t)den) << 10) / (uint32_t)den;  /* (r + 1) Q10, 0 .. 3 * 1024 */
+    const int32_t mu_l = m->cue_mu_q16[0];
+    const int32_t mu_h = m->cue_mu_q16[1];
+    const int32_t mu_c = vse_clamp(mu_h - vse_asr((mu_h - mu_l) * ((int32_t)q - 1024), 10u), MU_MIN_Q16, MU_MAX_Q16); /* < 2^18 2^11 */
+    const int32_t conf = s->mu_conf_q16;
+    const uint32_t act = take & vse_ger((int32_t)g->n, (int32_t)CUE_N_MIN) & vse_gtr(den, 1) & vse_ler(conf, CUE_CONF_Q16);
+    const int32_t mu = s->mu_hat_q16;
+    s->mu_hat_q16 = vse_sel(act, mu + ((mu_c - mu) / 4), mu);
+    s->mu_conf_q16 = vse_sel(act, conf + ((CUE_CONF_Q16 - conf) / 8), conf);
+    return vse_usel(act, (uint32_t)TFM_VSE_W_MU_UPDATED, 0u);
 }

@@ -176,4 +176,17 @@ typedef struct {
 uint32_t tfm_vse_mu_update(const tfm_vse_mu_model_t *m, const tfm_vse_config_t *cfg,
                            const vse_mu_in_t *in, int32_t *mu_q16, int32_t *conf_q16);
 
+/** The gentle-braking cue's grids (tfm_vse_mu_model_t.cue_*) from the
+ *  braking curve table m holds (after tfm_vse_mu_parse): sets m->cue_ready.
+ *  Off the step path (tfm_vse_background's slice). */
+void tfm_vse_mu_cue_build(tfm_vse_mu_model_t *m);
+
+/** The gentle-braking cue (tfm_vse_mu.c, item 4 (e) of tfm_vse.h) of the
+ *  step's slot wheel (est->tick mod TFM_VSE_SLOTS), after its friction
+ *  update and before est->tick advances; out: this step's vehicle outputs
+ *  (TFM_VSE_V_FREE_ROLL).  Updates est->gentle and the wheel's mu_hat and
+ *  confidence; returns TFM_VSE_W_MU_UPDATED when it moved them.  Constant
+ *  instruction count. */
+uint32_t tfm_vse_mu_gentle(tfm_vse_t *est, const tfm_vse_output_t *out);
+
 #endif /* TFM_VSE_PRIV_H */

@@ -103,6 +103,8 @@ tfm_est_status_t tfm_app_init(tfm_app_t *app, const tfm_blob_t *blob,
         /* field set by vse_start */
     } else {
         field = 0u;
+        /* power-up: the estimators' background part at once (tfm_vse_background) */
+        (void)tfm_vse_background(&app->vse);
     }
     if (field != 0u) {
         if (detail != NULL) {
@@ -152,6 +154,10 @@ uint32_t tfm_app_background(tfm_app_t *app)
         } else {
             /* the estimators are off */
         }
+    } else {
+        /* the slice after a switch: the estimators' own background part
+         * (the gentle-braking cue's grids of the new tables) */
+        did = tfm_vse_background(&app->vse);
     }
     return did;
 }

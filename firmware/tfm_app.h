@@ -266,10 +266,12 @@ void tfm_app_report_timing(tfm_app_t *app, uint32_t step_us, uint32_t overruns);
  *  its use, as for tfm_est_calibrate. */
 tfm_est_status_t tfm_app_calibrate(tfm_app_t *app, const tfm_blob_t *blob, tfm_est_detail_t *detail);
 
-/** The background work tfm_app_calibrate left: the vehicle-state estimators'
- *  switch to the new blob.  Call it after the cycle, before any other
- *  background work of the slice; returns 1 when it did the work (the slice is
- *  used), 0 when nothing was pending. */
+/** The background work tfm_app_calibrate left, one part per call: the
+ *  vehicle-state estimators' switch to the new blob, then in the next call
+ *  their own background part (tfm_vse_background: the gentle-braking cue's
+ *  grids).  Call it after the cycle, before any other background work of the
+ *  slice; returns 1 when it did work (the slice is used), 0 when nothing was
+ *  pending. */
 uint32_t tfm_app_background(tfm_app_t *app);
 
 /** Authenticated inputs (can/tfm_can_secoc.h): every received frame goes

@@ -57,6 +57,7 @@ int main(void)
         printf("bench-vse: init failed\n");
         return 1;
     }
+    (void)tfm_vse_background(&g_est); /* the gentle-braking cue's grids */
     vse_script_rng = 0x0DDC0FFEu;
     for (uint32_t k = 0u; k < VSE_SCRIPT_STEPS; k++) {
         vse_script_input(k, &g_in[k]);

@@ -5,7 +5,7 @@
  * rolling wheels, the dropout and stuck-at-zero checks, the missing-ax
  * fallback, no confident false low friction in cruise with drive torque,
  * no friction update at low speed, the stable-side upper bound of the
- * friction.  The closed-loop figures are in tests/host_sim/test_vse_harness.c. */
+ * friction, gentle braking's slip cue telling wet from dry.  The closed-loop figures are in tests/host_sim/test_vse_harness.c. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -32,6 +32,7 @@ static void init_default(void)
     tfm_vse_config_t c;
     tfm_vse_default_config(&c);
     assert_int_equal(tfm_vse_init(&g_est, &g_blob, &c, NULL), TFM_VSE_OK);
+    assert_int_equal(tfm_vse_background(&g_est), 1u); /* the gentle-braking cue's grids */
 }
 
 static void config_fields_are_checked(void **state)
@@ -212,6 +213,12 @@ static void recalibrate_keeps_the_vehicle_state(void **state)
     static tfm_vse_t ref;
     assert_int_equal(tfm_vse_init(&g_est, &g_blob, &c, NULL), TFM_VSE_OK);
     assert_int_equal(tfm_vse_init(&ref, &g_blob, &c, NULL), TFM_VSE_OK);
+    /* the init leaves the cue's grids to one background call */
+    assert_int_equal(g_est.mu.cue_ready, 0u);
+    assert_int_equal(tfm_vse_background(&g_est), 1u);
+    assert_int_equal(tfm_vse_background(&g_est), 0u);
+    assert_int_equal(tfm_vse_background(&ref), 1u);
+    assert_int_equal(g_est.mu.cue_ready, 1u);
     tfm_vse_input_t in;
     tfm_vse_output_t out;
     tfm_vse_output_t out_ref;
@@ -224,6 +231,8 @@ static void recalibrate_keeps_the_vehicle_state(void **state)
     assert_true(v_before > 20 * 65536);
     /* the same blob again: nothing changes, bit for bit */
     assert_int_equal(tfm_vse_recalibrate(&g_est, &g_blob, &c), TFM_VSE_OK);
+    assert_int_equal(g_est.mu.cue_ready, 0u); /* the cue waits for its slice */
+    assert_int_equal(tfm_vse_background(&g_est), 1u);
     assert_memory_equal(&g_est, &ref, sizeof g_est);
     for (int k = 0; k < 50; k++) {
         rolling_input(&in, 23.5 - 0.005 * k, -5.0);
@@ -238,6 +247,8 @@ static void recalibrate_keeps_the_vehicle_state(void **state)
     assert_int_equal(tfm_vse_recalibrate(&g_est, &b2, &c), TFM_VSE_ERR_TABLE);
     tfm_vse_step(&g_est, &in, &out);
     assert_int_equal(out.v_ref_q16, 0);
+    assert_int_equal(tfm_vse_background(&g_est), 0u); /* not initialized: nothing pending */
+    assert_int_equal(tfm_vse_background(NULL), 0u);
     /* NULL arguments */
     assert_int_equal(tfm_vse_recalibrate(NULL, &g_blob, &c), TFM_VSE_ERR_NULL);
     assert_int_equal(tfm_vse_recalibrate(&ref, NULL, &c), TFM_VSE_ERR_NULL);
@@ -434,6 +445,99 @@ static void stable_side_bound_lowers_mu_never_below_the_truth(void **state)
     }
 }
 
+/* The slip of wheel w's load fz at which the curve table of road mu needs
+ * |Fx| / Fz = f (bisection on tfm_vse_mu_sample: at a fixed force the
+ * inverted mu falls as the slip grows). */
+static double slip_for(double f, double fz, double mu)
+{
+    double lo = 0.0005, hi = 0.10;
+    for (int i = 0; i < 40; i++) {
+        const double k = 0.5 * (lo + hi);
+        int32_t weight = 0;
+        uint32_t fl = 0u;
+        const int32_t m = tfm_vse_mu_sample(&g_est.mu, (int32_t)lrint(-f * fz * 4096.0), (int32_t)lrint(fz * 4096.0),
+                                            (int32_t)lrint(-k * 65536.0), 240 * 65536, 240 * 65536, 0u, &weight, &fl);
+        if (m / 65536.0 > mu) {
+            lo = k;
+        } else {
+            hi = k;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* Gentle braking at 3.5 m/s^2 from 25 m/s (Mueller, Uchanski and Hedrick
+ * 2003: <= 3.9 m/s^2) after `free_steps` of free rolling: each wheel at the
+ * slip the curve table of road mu needs for f = 3.5 / g at its load, the
+ * pressures those forces' (brake gain exact).  Returns the highest and
+ * lowest mu_hat and the highest confidence of the four wheels after 1.5 s. */
+static void gentle_braking(double mu_road, int free_steps, double *mu_max, double *mu_min, double *conf_max)
+{
+    init_default();
+    tfm_vse_input_t in;
+    tfm_vse_output_t out;
+    double v = 25.0;
+    static const double zero[4] = {0.0, 0.0, 0.0, 0.0};
+    rolling_input(&in, v, 0.0);
+    tfm_vse_step(&g_est, &in, &out);
+    for (int k = 1; k < free_steps; k++) {
+        rolling_input(&in, v, 0.0);
+        wheels_at(&in, &out, v, zero); /* on the estimator's radii, as in braking */
+        tfm_vse_step(&g_est, &in, &out);
+    }
+    const double a = 3.5, f = a / 9.80665;
+    for (int k = 0; k < 1500; k++) {
+        const double ramp = fmin(1.0, (double)k / 40.0);   /* the pressure builds in 40 ms */
+        double ks[4];
+        rolling_input(&in, v, -a * ramp);
+        for (int w = 0; w < 4; w++) {
+            const double fz = out.wheel[w].fz_q12 / 4096.0;
+            ks[w] = -slip_for(f * ramp, fz, mu_road);
+            const double r = out.wheel[w].radius_q28 / 268435456.0;
+            const double gain = (w < 2) ? 0.26 : 0.14;
+            in.brake_kpa_q16[w] = (int32_t)lrint(f * ramp * fz * r / gain * 65536.0);
+        }
+        in.mc_kpa_q16 = 2000 * 65536;
+        wheels_at(&in, &out, v, ks);
+        for (int w = 0; w < 4; w++) {
+            in.omega_q16[w] += k & 1; /* a live signal */
+        }
+        tfm_vse_step(&g_est, &in, &out);
+        v -= a * ramp * 0.001;
+    }
+    *mu_max = 0.0;
+    *mu_min = 9.0;
+    *conf_max = 0.0;
+    for (int w = 0; w < 4; w++) {
+        *mu_max = fmax(*mu_max, out.wheel[w].mu_hat_q16 / 65536.0);
+        *mu_min = fmin(*mu_min, out.wheel[w].mu_hat_q16 / 65536.0);
+        *conf_max = fmax(*conf_max, out.wheel[w].mu_conf_q16 / 65536.0);
+    }
+}
+
+/* Gentle braking tells a wet road (mu 0.6) from a dry one (mu 1.0) by the
+ * slip the wheels need (the slip-slope cue, item 4 (e) of tfm_vse.h): after
+ * 500 ms of free rolling every wheel's mu_hat falls below 0.8 on the wet
+ * road and stays >= 0.8 on the dry one, with a confidence below 0.5 (a weak
+ * cue); without the free rolling that learns the slip offsets and the
+ * coast-down the cue stays off (mu_hat holds its initial 1.0). */
+static void gentle_braking_tells_wet_from_dry(void **state)
+{
+    (void)state;
+    double hi = 0.0, lo = 0.0, conf = 0.0;
+    gentle_braking(0.6, 500, &hi, &lo, &conf);
+    print_message("wet: mu_hat %.3f .. %.3f, confidence <= %.3f\n", lo, hi, conf);
+    assert_true(hi < 0.8);
+    assert_true(lo > 0.45);
+    assert_true(conf > 0.0 && conf < 0.5);
+    gentle_braking(1.0, 500, &hi, &lo, &conf);
+    print_message("dry: mu_hat %.3f .. %.3f, confidence <= %.3f\n", lo, hi, conf);
+    assert_true(lo >= 0.8);
+    assert_true(conf < 0.5);
+    gentle_braking(0.6, 100, &hi, &lo, &conf);
+    assert_true(lo == 1.0 && hi == 1.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -447,6 +551,7 @@ int main(void)
         cmocka_unit_test(cruise_with_drive_torque_never_a_confident_low_mu),
         cmocka_unit_test(no_friction_update_at_low_speed),
         cmocka_unit_test(stable_side_bound_lowers_mu_never_below_the_truth),
+        cmocka_unit_test(gentle_braking_tells_wet_from_dry),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -256,6 +256,7 @@ static void run_mode(const scen_t *sc, int truth_fed, result_t *r)
     static tfm_vse_t est;
     uint32_t detail = 0;
     assert_int_equal(tfm_vse_init(&est, &g_blob, &cfg, &detail), TFM_VSE_OK);
+    assert_int_equal(tfm_vse_background(&est), 1u); /* the gentle-braking cue's grids */
 
     tone_t tone[HS_WHEELS];
     for (int w = 0; w < HS_WHEELS; w++) {

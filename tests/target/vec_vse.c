@@ -61,6 +61,7 @@ int main(void)
         printf("vse.init failed\n");
         return 1;
     }
+    (void)tfm_vse_background(&g_est); /* the gentle-braking cue's grids */
     static tfm_vse_input_t in;
     static tfm_vse_output_t out;
     uint32_t flags_seen[TFM_VSE_WHEELS] = {0u, 0u, 0u, 0u};
