@@ -725,7 +725,7 @@ uint32_t tfm_vse_mu_gentle(tfm_vse_t *est, const tfm_vse_output_t *out)
      * < 2^16, f < 2^19, slips < 2^19 */
     const uint32_t in_win = in_range(g->since - CUE_FROM_STEPS, CUE_TO_STEPS - CUE_FROM_STEPS) &
                             (in_range(g->learnt, CUE_LEARN - 1u) ^ 1u);
-    const uint32_t take = in_win & (s->gate & 1u) & (m->cue_ready & 1u) &
+    const uint32_t take = in_win & (s->gate & m->cue_ready & 1u) &
                           in_range((uint32_t)f - (uint32_t)CUE_F_MIN_Q16, (uint32_t)CUE_F_MAX_Q16 - (uint32_t)CUE_F_MIN_Q16) &
                           in_range((uint32_t)dk - (uint32_t)CUE_DK_MIN_Q16, (uint32_t)CUE_DK_MAX_Q16 - (uint32_t)CUE_DK_MIN_Q16) &
                           in_range(((uint32_t)dk - (uint32_t)dk_other) + (uint32_t)CUE_SIDE_Q16, 2u * (uint32_t)CUE_SIDE_Q16);
