@@ -471,9 +471,16 @@ static double slip_for(double f, double fz, double mu)
  * slip the curve table of road mu needs for f = 3.5 / g at its load, the
  * pressures those forces' (brake gain exact).  Returns the highest and
  * lowest mu_hat and the highest confidence of the four wheels after 1.5 s. */
-static void gentle_braking(double mu_road, int free_steps, double *mu_max, double *mu_min, double *conf_max)
+static void gentle_braking(double mu_road, int free_steps, int cue_pending, double *mu_max, double *mu_min,
+                           double *conf_max)
 {
     init_default();
+    if (cue_pending) {
+        /* a calibration switch whose background slice has not run yet */
+        tfm_vse_config_t c;
+        tfm_vse_default_config(&c);
+        assert_int_equal(tfm_vse_recalibrate(&g_est, &g_blob, &c), TFM_VSE_OK);
+    }
     tfm_vse_input_t in;
     tfm_vse_output_t out;
     double v = 25.0;
@@ -520,21 +527,24 @@ static void gentle_braking(double mu_road, int free_steps, double *mu_max, doubl
  * 500 ms of free rolling every wheel's mu_hat falls below 0.8 on the wet
  * road and stays >= 0.8 on the dry one, with a confidence below 0.5 (a weak
  * cue); without the free rolling that learns the slip offsets and the
- * coast-down the cue stays off (mu_hat holds its initial 1.0). */
+ * coast-down the cue stays off (mu_hat holds its initial 1.0), and so it
+ * does while its grids wait for tfm_vse_background after a switch. */
 static void gentle_braking_tells_wet_from_dry(void **state)
 {
     (void)state;
     double hi = 0.0, lo = 0.0, conf = 0.0;
-    gentle_braking(0.6, 500, &hi, &lo, &conf);
+    gentle_braking(0.6, 500, 0, &hi, &lo, &conf);
     print_message("wet: mu_hat %.3f .. %.3f, confidence <= %.3f\n", lo, hi, conf);
     assert_true(hi < 0.8);
     assert_true(lo > 0.45);
     assert_true(conf > 0.0 && conf < 0.5);
-    gentle_braking(1.0, 500, &hi, &lo, &conf);
+    gentle_braking(1.0, 500, 0, &hi, &lo, &conf);
     print_message("dry: mu_hat %.3f .. %.3f, confidence <= %.3f\n", lo, hi, conf);
     assert_true(lo >= 0.8);
     assert_true(conf < 0.5);
-    gentle_braking(0.6, 100, &hi, &lo, &conf);
+    gentle_braking(0.6, 100, 0, &hi, &lo, &conf);
+    assert_true(lo == 1.0 && hi == 1.0);
+    gentle_braking(0.6, 500, 1, &hi, &lo, &conf);
     assert_true(lo == 1.0 && hi == 1.0);
 }
 
