@@ -558,6 +558,8 @@ static const range_t k_ranges[] = {
     {(uint16_t)TFM_TABLE_ROLLING_RADIUS_SPEED, 1u, 0u, -(Q16(1) / 20), (Q16(1) / 20), HI_FIXED},
     {(uint16_t)TFM_TABLE_FY_BRAKE_CURVE, 1u, 0u, -(Q16(1) / 2), (Q16(1) / 2), HI_FIXED},
     {(uint16_t)TFM_TABLE_FY_DRIVE_CURVE, 1u, 0u, -(Q16(1) / 2), (Q16(1) / 2), HI_FIXED},
+    /* a share of the sliding part, at most EST_SLIDE_TURN_MAX (tfm_estimator_curve.c) */
+    {(uint16_t)TFM_TABLE_SLIDE_TURN, 1u, 0u, 0, (Q16(1) / 2), HI_FIXED},
 };
 
 #define RANGE_COUNT ((uint32_t)(sizeof(k_ranges) / sizeof(k_ranges[0])))
@@ -578,6 +580,8 @@ const char *tfm_blob_table_name(uint32_t table_id)
         name = curve[table_id - (uint32_t)TFM_TABLE_SET_CURVE_FIRST];
     } else if (table_id == (uint32_t)TFM_TABLE_ROLLING_RADIUS_SPEED) {
         name = "ROLLING_RADIUS_SPEED";
+    } else if (table_id == (uint32_t)TFM_TABLE_SLIDE_TURN) {
+        name = "SLIDE_TURN";
     } else if ((table_id >= (uint32_t)TFM_TABLE_SET_OPTIONAL_CURVE_FIRST) &&
                (table_id <= (uint32_t)TFM_TABLE_SET_OPTIONAL_CURVE_LAST)) {
         name = optional_curve[table_id - (uint32_t)TFM_TABLE_SET_OPTIONAL_CURVE_FIRST];

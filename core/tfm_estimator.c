@@ -568,7 +568,7 @@ void tfm_est_step(tfm_est_t *est, const tfm_est_input_t *in, tfm_est_output_t *o
                     tfm_est_curve_equiv_alpha(&s);
                     o->status |= tfm_est_curve_fx(set, &wk, s.mu, s.opk, &f);
                     o->status |= tfm_est_curve_fy(set, &wk, s.r, s.camber_py, s.opk, &f);
-                    tfm_est_curve_shares(&wk, &s);
+                    tfm_est_curve_shares(set, &wk, &s);
                     tfm_est_curve_combine(&s, &f);
                 } else {
                     /* the curves at the slips / g, times g (the sliding-speed friction) */

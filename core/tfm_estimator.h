@@ -242,7 +242,7 @@ enum {
     TFM_EST_AXIS_COUNT = 5
 };
 #define TFM_EST_TABLE_SLOTS 20u  /**< 16 scalar (id - 1) + 4 curve (id - 32 + 16) */
-#define TFM_EST_OPT_TABLES 3u    /**< optional tables: ROLLING_RADIUS_SPEED, FY_BRAKE_CURVE, FY_DRIVE_CURVE */
+#define TFM_EST_OPT_TABLES 4u    /**< optional tables: ROLLING_RADIUS_SPEED, FY_BRAKE_CURVE, FY_DRIVE_CURVE, SLIDE_TURN */
 
 /** The parsed table set: views into the caller's blob, which must outlive it. */
 typedef struct {
@@ -252,7 +252,9 @@ typedef struct {
     int8_t axis_shift[TFM_EST_AXIS_COUNT];    /**< axis frac_bits - input frac bits */
     int8_t opt_shift[TFM_EST_OPT_TABLES];     /**< shift of each optional table, as shift[] */
     const int16_t *opt_data[TFM_EST_OPT_TABLES]; /**< the optional tables of tfm_tables.h (ROLLING_RADIUS_SPEED,
-                                                      FY_BRAKE_CURVE, FY_DRIVE_CURVE), NULL if the blob has none */
+                                                      FY_BRAKE_CURVE, FY_DRIVE_CURVE, SLIDE_TURN: the table
+                                                      model also sums it in the MU_STATIC slot, EST_SLT),
+                                                      NULL if the blob has none */
     int32_t inv_mu_lo_q16;    /**< 1 / (lowest mu breakpoint), Q16.16: scales peaks and curves toward mu_road = 0 */
     uint32_t n_mu;            /**< strides of the scalar tables */
     uint32_t n_pressure;

@@ -41,7 +41,9 @@
  *  psi = 1, 0.38 / psi^2 beyond: the turning zone shrinks as 1 / psi and
  *  so does the turn left in it).  Fitted against lut_gen's 2-D brush with
  *  unequal tread stiffnesses, its sliding elements against their sliding
- *  velocity, p205-55r16 (tests/core/test_tfm_estimator_lutgen.c). */
+ *  velocity, p205-55r16 (tests/core/test_tfm_estimator_lutgen.c); the
+ *  default of a set without the SLIDE_TURN table (tfm_tables.h), which
+ *  lut_gen fits to a Magic Formula tire's combined-slip direction. */
 #define EST_SLIDE_TURN_Q16 24904
 /** Largest share of the sliding part along the adhesion direction, Q16.16
  *  (0.5: the brush's elements turn half of the way to the sliding velocity
@@ -214,8 +216,15 @@ void tfm_est_curve_equiv_alpha(est_slip_t *s)
     s->r = est_signed(tfm_est_atan_q16(s->r), (uint32_t)(s->tan_alpha < 0)); /* alpha_e, Q16.16 */
 }
 
-void tfm_est_curve_shares(const est_wheel_work_t *wk, est_slip_t *s)
+void tfm_est_curve_shares(const tfm_est_tables_t *set, const est_wheel_work_t *wk, est_slip_t *s)
 {
+    /* the turning share at psi = 1: the set's SLIDE_TURN (EST_SLT, Q16.16,
+     * held within [0, EST_SLIDE_TURN_MAX]) or the default; the branch
+     * depends on the blob only */
+    int32_t turn = EST_SLIDE_TURN_Q16;
+    if (set->opt_data[3] != NULL) {
+        turn = est_clamp(wk->raw[EST_SLT], 0, EST_SLIDE_TURN_MAX_Q16);
+    }
     /* psi = |K sigma| / (3 mu_peak) of the dominant direction (Q16.16, <= 2^20) */
     int32_t limx = est_sel((uint32_t)(s->kappa < 0), wk->lim_b, wk->lim_d);
     int32_t lim = est_sel((uint32_t)(est_abs(s->px) >= est_abs(s->py)), limx, wk->lim_l);
@@ -229,9 +238,9 @@ void tfm_est_curve_shares(const est_wheel_work_t *wk, est_slip_t *s)
     /* the sliding zone's force turns from the adhesion direction to the
      * sliding direction over a part of the patch ~ 1 / psi (its tread
      * elements enter sliding deflected along K sigma): a share
-     * min(EST_SLIDE_TURN / psi, EST_SLIDE_TURN_MAX) of the sliding part
+     * min(turn / psi, EST_SLIDE_TURN_MAX) of the sliding part
      * (/ psi again beyond psi = 1) stays along K sigma */
-    int32_t tw = est_min(est_div_u((uint32_t)EST_SLIDE_TURN_Q16, (uint32_t)est_max(psi, 1), 16),
+    int32_t tw = est_min(est_div_u((uint32_t)turn, (uint32_t)est_max(psi, 1), 16),
                          EST_SLIDE_TURN_MAX_Q16);
     tw = est_div_u((uint32_t)tw, (uint32_t)est_max(psi, EST_ONE_Q16), 16);   /* beyond psi = 1: / psi^2 */
     int32_t wt = est_mulu_q16(tw, ws);

@@ -374,6 +374,13 @@ static inline uint32_t est_sqrt_u64(uint64_t x)
  *  (so the wheel's work area does not grow). */
 #define EST_RRS EST_SLOT(TFM_TABLE_HALF_LENGTH)
 
+/** wk->raw[EST_SLT] of the table model after tfm_est_scalars: the optional
+ *  SLIDE_TURN table (Q16.16; 0 when the set has none, then
+ *  tfm_est_curve_shares uses its default), in the slot of MU_STATIC, which
+ *  the table model does not read (tfm_est_parse_tables points the slot at
+ *  it; the wheel's work area does not grow). */
+#define EST_SLT EST_SLOT(TFM_TABLE_MU_STATIC)
+
 /** Number of scalar table slots (ids 1..16). */
 #define EST_SCALAR_SLOTS 16u
 
@@ -709,7 +716,7 @@ void tfm_est_curve_combine(est_slip_t *s, est_force_t *f);
  *  force's direction u = unit(wa u_a + ws u_s) (u_a along K sigma, u_s along
  *  (kappa, tan alpha), against the sliding velocity) into s->mu, s->r
  *  (Q16.16; tfm_estimator_curve.c; two frames, each within the step's stack
- *  goal). */
-void tfm_est_curve_shares(const est_wheel_work_t *wk, est_slip_t *s);
+ *  goal); the turning share from the set's SLIDE_TURN table where it has one. */
+void tfm_est_curve_shares(const tfm_est_tables_t *set, const est_wheel_work_t *wk, est_slip_t *s);
 
 #endif /* TFM_ESTIMATOR_PRIV_H */

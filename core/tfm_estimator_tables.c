@@ -157,7 +157,7 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
 {
     /* ids of the optional tables, in the order of tfm_est_tables_t.opt_data */
     static const uint32_t k_opt_id[TFM_EST_OPT_TABLES] = {
-        TFM_TABLE_ROLLING_RADIUS_SPEED, TFM_TABLE_FY_BRAKE_CURVE, TFM_TABLE_FY_DRIVE_CURVE
+        TFM_TABLE_ROLLING_RADIUS_SPEED, TFM_TABLE_FY_BRAKE_CURVE, TFM_TABLE_FY_DRIVE_CURVE, TFM_TABLE_SLIDE_TURN
     };
     static const int32_t k_input_frac[TFM_EST_AXIS_COUNT] = {12, 16, 16, 16, 16};
     /* Expected unit of each table slot (0 = slot unused by the table set). */
@@ -202,7 +202,8 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
     /* the optional tables (tfm_tables.h): checked like the others when the
      * blob has them, else NULL (their terms are then 0) */
     for (uint32_t k = 0u; (k < TFM_EST_OPT_TABLES) && (st == TFM_EST_OK); k++) {
-        static const uint8_t k_opt_unit[TFM_EST_OPT_TABLES] = {TFM_UNIT_METRE, TFM_UNIT_NONE, TFM_UNIT_NONE};
+        static const uint8_t k_opt_unit[TFM_EST_OPT_TABLES] = {TFM_UNIT_METRE, TFM_UNIT_NONE, TFM_UNIT_NONE,
+                                                               TFM_UNIT_NONE};
         tfm_blob_table_t t;
         uint32_t id = k_opt_id[k];
         if (tfm_blob_find_table(blob, id, &t) != 0) {
@@ -214,7 +215,8 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
         } else if (t.frac_bits == 0u) {
             st = fail(detail, TFM_EST_ERR_TABLE_QFORMAT, id, 0u);
         } else {
-            st = table_axes(blob, &t, id, (uint32_t)(k > 0u), &ax_seen, detail);
+            /* curves over |kappa|: FY_BRAKE_CURVE, FY_DRIVE_CURVE; the others scalar */
+            st = table_axes(blob, &t, id, (uint32_t)((k == 1u) || (k == 2u)), &ax_seen, detail);
             if (st == TFM_EST_OK) {
                 set->opt_data[k] = t.data;
                 set->opt_shift[k] = (int8_t)(16 - (int32_t)t.frac_bits);
@@ -225,6 +227,12 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
         /* the braking and driving curves of the zero-slip-angle force come as a pair */
         st = fail(detail, TFM_EST_ERR_MISSING_TABLE,
                   (set->opt_data[1] == NULL) ? k_opt_id[1] : k_opt_id[2], 0u);
+    }
+    if ((st == TFM_EST_OK) && (cfg->model == (uint32_t)TFM_EST_MODEL_TABLE) && (set->opt_data[3] != NULL)) {
+        /* the table model reads no MU_STATIC: SLIDE_TURN is summed in its
+         * slot (EST_SLT), by the same loop as the scalar tables */
+        set->data[EST_SLT] = set->opt_data[3];
+        set->shift[EST_SLT] = set->opt_shift[3];
     }
     if (st == TFM_EST_OK) {
         for (uint32_t a = 0u; a < TFM_EST_AXIS_COUNT; a++) {
@@ -297,7 +305,8 @@ void tfm_est_scalars(const tfm_est_tables_t *set, const tfm_prelookup_t *p_press
     }
 #pragma GCC unroll 6
     for (uint32_t slot = EST_ALWAYS_SLOTS; slot < EST_SCALAR_SLOTS; slot++) {
-        /* slot 10 (HALF_LENGTH, not read by the step): ROLLING_RADIUS_SPEED */
+        /* slot 10 (HALF_LENGTH, not read by the step): ROLLING_RADIUS_SPEED;
+         * slot 14 (MU_STATIC) of the table model: SLIDE_TURN (EST_SLT) */
         const int16_t *d = (slot == EST_RRS) ? set->opt_data[0] : set->data[slot];
         int32_t s = 0;
         if (d != NULL) {            /* the configuration's tables: constant per blob */

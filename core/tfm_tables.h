@@ -24,7 +24,7 @@
  * Optional tables (TFM_TABLE_SET_OPTIONAL_*): written by lut_gen only for a
  * tire that has them (a Magic Formula .tir: its ply-steer / conicity and
  * combined-slip lateral force at zero slip angle, its speed-dependent free
- * radius); the physical models are symmetric in slip angle and their radius
+ * radius, its combined-slip force direction); the physical models are symmetric in slip angle and their radius
  * does not depend on speed, so their sets omit them, and a set without them
  * runs as if they were zero (the blob format is unchanged: a core that does
  * not know them ignores them).
@@ -62,6 +62,11 @@ typedef enum {
                                               100 m/s, unit METRE: re(V) = ROLLING_RADIUS + this (V / 100 m/s)^2
                                               (MF-Tyre 6.1 free radius R_Omega = R0 (qre0 + qV1 (Omega R0 / V0)^2):
                                               R0 qV1 (100 m/s / V0)^2; ROLLING_RADIUS is then at V = 0) */
+    TFM_TABLE_SLIDE_TURN        = 18, /**< table model's combined slip: the share of the brush's sliding
+                                              part that keeps the adhesion direction at psi = 1 (0 .. 0.5,
+                                              unit NONE; tfm_estimator_curve.c), fitted by lut_gen to the
+                                              combined-slip force direction of a Magic Formula tire; a set
+                                              without it uses 0.38, the fit to lut_gen's 2-D brush */
     /* ---- curve tables, axes (load, road friction, slip) ---- */
     TFM_TABLE_MUX_BRAKE_CURVE   = 32, /**< |Fx|/Fz vs |kappa| braking, unit NONE */
     TFM_TABLE_MUX_DRIVE_CURVE   = 33, /**< Fx/Fz vs kappa driving, unit NONE */
@@ -79,6 +84,7 @@ typedef enum {
 #define TFM_TABLE_SET_CURVE_FIRST  32
 #define TFM_TABLE_SET_CURVE_LAST   35
 #define TFM_TABLE_SET_OPTIONAL_SCALAR 17 /* TFM_TABLE_ROLLING_RADIUS_SPEED */
+#define TFM_TABLE_SET_OPTIONAL_SCALAR_LAST 18 /* TFM_TABLE_SLIDE_TURN */
 #define TFM_TABLE_SET_OPTIONAL_CURVE_FIRST 36
 #define TFM_TABLE_SET_OPTIONAL_CURVE_LAST  37
 

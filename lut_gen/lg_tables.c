@@ -13,13 +13,14 @@
 #include "lg_dugoff_fit.h"
 #include "lg_mf.h"
 #include "lg_tables_peak.h"
+#include "lg_tables_turn.h"
 #include "tfm_blob.h"
 #include "tfm_tables.h"
 
 /* ---- table definitions -------------------------------------------------------- */
 
 enum { KIND_SCALAR = 0, KIND_SLIP = 1, KIND_ALPHA = 2 };
-#define N_VALUES 17
+#define N_VALUES 18
 
 typedef struct {
     int id;
@@ -54,6 +55,7 @@ static const def_t k_defs[LG_TABLES_COUNT] = {
     {TFM_TABLE_ROLLING_RADIUS_SPEED, "rolling_radius_speed", TFM_UNIT_METRE, KIND_SCALAR, 16},
     {TFM_TABLE_FY_BRAKE_CURVE, "fy_brake_curve", TFM_UNIT_NONE, KIND_SLIP, 2},
     {TFM_TABLE_FY_DRIVE_CURVE, "fy_drive_curve", TFM_UNIT_NONE, KIND_SLIP, 3},
+    {TFM_TABLE_SLIDE_TURN, "slide_turn", TFM_UNIT_NONE, KIND_SCALAR, 17},
 };
 
 /* Speed of the ROLLING_RADIUS_SPEED growth (tfm_tables.h), m/s */
@@ -144,6 +146,7 @@ typedef struct {
     int failed;
     char *err;
     size_t err_size;
+    double slide_turn; /* SLIDE_TURN of a Magic Formula tire (lg_tables_turn.h), one value per set */
 } ctx_t;
 
 static int hash_grow(hash_t *h, const void *entries, size_t esize, int nkeys)
@@ -351,6 +354,7 @@ static int eval_scalar(ctx_t *c, double fz, double mu, double p, double *v)
         v[13] = re0;
         v[16] = re1 - re0;
     }
+    v[17] = c->slide_turn;
     /* MU_STATIC, FRICTION_DECAY: Dugoff's effective mu0 of this (load,
      * pressure) fitted to the brush curves (lg_dugoff_fit.h; the same for
      * every road_mu), the law's own As */
@@ -714,6 +718,47 @@ static int build_blob(lg_table_set_t *s, char *err, size_t err_size)
     return 0;
 }
 
+/* SLIDE_TURN of a Magic Formula tire (lg_tables_turn.h): one value for the
+ * set, fitted at 0.5, 1 and 1.5 x the rated load (within the load axis) and
+ * road friction 0.2, 0.5 and 1 at the nominal pressure, with the peaks and
+ * stiffnesses of the tables there; into c->slide_turn. */
+static int fit_slide_turn(ctx_t *c)
+{
+    static const double k_load_f[3] = {0.5, 1.0, 1.5};
+    static const double k_mu[3] = {0.2, 0.5, 1.0};
+    const lg_axis_t *al = &c->set->axis[LG_AX_LOAD];
+    lg_turn_point_t pts[9];
+    int n = 0;
+    for (int i = 0; i < 3; i++) {
+        const double fz = fmin(fmax(k_load_f[i] * c->tire->rated_load_n, al->v[0]), al->v[al->n - 1]);
+        const lg_tire_state_t *st = get_state(c, fz, c->tire->nominal_pressure_kpa);
+        double ck = 0.0, ca = 0.0;
+        if (st == NULL) {
+            return -1;
+        }
+        if (lg_tire_stiffness(st, &ck, &ca) != 0) {
+            ctx_fail(c, "lg_brush_stiffness failed (SLIDE_TURN)");
+            return -1;
+        }
+        for (int j = 0; j < 3; j++) {
+            lg_turn_point_t *q = &pts[n++];
+            q->st = st;
+            q->road_mu = k_mu[j];
+            q->cx_norm = ck / fz;
+            q->cy_norm = ca / fz;
+            lg_tables_peak(st, 0, c->slip_max, k_mu[j], LG_TABLES_SLIDING_SPEED, &q->mu_peak[0], &q->slip_peak[0]);
+            lg_tables_peak(st, 1, c->slip_max, k_mu[j], LG_TABLES_SLIDING_SPEED, &q->mu_peak[1], &q->slip_peak[1]);
+            lg_tables_peak(st, 2, PEAK_ALPHA_MAX, k_mu[j], LG_TABLES_SLIDING_SPEED, &q->mu_peak[2],
+                           &q->slip_peak[2]);
+        }
+    }
+    if (lg_tables_slide_turn(pts, n, &c->slide_turn) != 0) {
+        ctx_fail(c, "Magic Formula evaluation failed (SLIDE_TURN fit)");
+        return -1;
+    }
+    return 0;
+}
+
 int lg_tables_generate(const lg_tire_t *t, const lg_tables_options_t *opt, lg_table_set_t *set,
                        char *err, size_t err_size)
 {
@@ -786,6 +831,10 @@ int lg_tables_generate(const lg_tire_t *t, const lg_tables_options_t *opt, lg_ta
         return -1;
     }
     set->n_tables = (t->mf != NULL) ? LG_TABLES_COUNT : LG_TABLES_REQUIRED;
+    if (t->mf != NULL && fit_slide_turn(&c) != 0) {
+        ctx_free(&c);
+        return -1;
+    }
     for (int i = 0; i < set->n_tables; i++) {
         lg_table_t *tb = &set->table[i];
         tb->id = k_defs[i].id;

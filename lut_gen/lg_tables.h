@@ -43,6 +43,10 @@
  *       complete Magic Formula (offsets and combined slip, left tire) at
  *       alpha = 0, gamma = 0 vs |kappa| braking / driving: ply-steer,
  *       conicity and SVyk, which the odd tables above do not hold;
+ *   SLIDE_TURN  (Magic Formula only) the table model's share of the sliding
+ *       force kept along the adhesion direction at psi = 1, fitted to the
+ *       file's combined-slip force direction (lg_tables_turn.h); one value
+ *       for the whole set;
  *   MU_STATIC  Dugoff's effective mu0 / road_mu: least squares of the ECU's
  *       Dugoff + friction-ellipse force against the brush curves (Coulomb
  *       friction at the law's zero-speed value at the mean pressure, on the
@@ -97,8 +101,8 @@ enum {
 /** Tables of every set (TFM_TABLE_SET_SCALAR / _CURVE) ... */
 #define LG_TABLES_REQUIRED 20
 /** ... and of a Magic Formula tire's, with the optional ROLLING_RADIUS_SPEED,
- *  FY_BRAKE_CURVE and FY_DRIVE_CURVE (tfm_tables.h) */
-#define LG_TABLES_COUNT 23
+ *  FY_BRAKE_CURVE, FY_DRIVE_CURVE and SLIDE_TURN (tfm_tables.h) */
+#define LG_TABLES_COUNT 24
 /** Sliding-speed scale of the brush evaluations of every table [m/s]: 0 (the
  *  speed term is the ECU's, from FRICTION_DECAY). */
 #define LG_TABLES_SLIDING_SPEED 0.0

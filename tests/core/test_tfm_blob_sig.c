@@ -311,6 +311,8 @@ static void physical_ranges(void **state)
     assert_string_equal(tfm_blob_table_name(TFM_TABLE_ROLLING_RADIUS_SPEED), "ROLLING_RADIUS_SPEED");
     assert_string_equal(tfm_blob_table_name(TFM_TABLE_FY_BRAKE_CURVE), "FY_BRAKE_CURVE");
     assert_string_equal(tfm_blob_table_name(TFM_TABLE_FY_DRIVE_CURVE), "FY_DRIVE_CURVE");
+    assert_string_equal(tfm_blob_table_name(TFM_TABLE_SLIDE_TURN), "SLIDE_TURN");
+    assert_string_equal(tfm_blob_table_name(19u), "?");
     assert_string_equal(tfm_blob_table_name(38u), "?");
     assert_string_equal(tfm_blob_table_name(99u), "?");
     /* the configurable bounds: a smaller unloaded radius refuses the shipped radius (0.29..0.32 m) */

@@ -573,6 +573,122 @@ static void mf_offsets_and_radius_speed(void **st)
     lg_table_set_free(&set);
 }
 
+/* Force error of the table model against the complete Magic Formula (left
+ * tire, wheel 0) over combined slips: braking and driving slip ratios 0.5 ..
+ * 3 x the peak slip with slip angles 0.1 .. 1 x the lateral peak, loads
+ * 2.5 .. 5.5 kN, road friction 1 and 0.3; RMS of Fx and Fy in % of mu Fz. */
+static void mf_combined_rms(tfm_est_t *est, const lg_tir_t *p, double *rms_fx, double *rms_fy)
+{
+    static const double k_kf[4] = {0.5, 1.0, 1.5, 3.0};
+    static const double k_af[4] = {0.1, 0.25, 0.5, 1.0};
+    tfm_est_output_t out;
+    double ex = 0.0, ey = 0.0;
+    int n = 0;
+    for (int il = 0; il < 3; il++) {
+        const double fz = 2500.0 + 1500.0 * il;
+        for (int im = 0; im < 2; im++) {
+            const double mu = (im == 0) ? 1.0 : 0.3;
+            step_pair(est, &out, 20.0, 0.3, 0.0, 0.0, fz, mu);
+            const double re = out.wheel[0].rolling_radius_q16 / 65536.0;
+            const double sb = -out.wheel[0].slip_ratio_peak_brake_q16 / 65536.0;
+            const double sd = out.wheel[0].slip_ratio_peak_drive_q16 / 65536.0;
+            const double ap = out.wheel[0].slip_angle_peak_q16 / 65536.0;
+            for (int k = 0; k < 8; k++) {
+                for (int a = 0; a < 4; a++) {
+                    const double kappa = (k < 4) ? -k_kf[k] * sb : k_kf[k - 4] * sd;
+                    const double alpha = k_af[a] * ap;
+                    step_pair(est, &out, 20.0, re, kappa, alpha, fz, mu);
+                    lg_mf_input_t in = lg_mf_input(p, fz, kappa, alpha, 0.0);
+                    lg_mf_output_t m;
+                    in.pressure_pa = 200e3;
+                    in.vx_mps = 20.0;
+                    in.road_mu = mu;
+                    assert_int_equal(lg_mf_eval(p, &in, &m), 0);
+                    const double dx = (out.wheel[0].fx_q12 / 4096.0 - m.fx_n) / (mu * fz);
+                    const double dy = (out.wheel[0].fy_q12 / 4096.0 - m.fy_n) / (mu * fz);
+                    ex += dx * dx;
+                    ey += dy * dy;
+                    n++;
+                }
+            }
+        }
+    }
+    *rms_fx = 100.0 * sqrt(ex / n);
+    *rms_fy = 100.0 * sqrt(ey / n);
+}
+
+/* SLIDE_TURN (tfm_tables.h): lut_gen's fit to the Magic Formula's combined-
+ * slip direction, below the 2-D brush's 0.38; the table model reads it (the
+ * same set with the table renamed away runs on the default) and comes
+ * closer to the file's combined-slip forces with it, in Fx and in Fy. */
+static void mf_slide_turn(void **st)
+{
+    (void)st;
+    static lg_tir_t p;
+    static lg_table_set_t set;
+    lg_tire_t tire;
+    tfm_blob_t b;
+    tfm_blob_t bc;
+    static tfm_est_t est;
+    tfm_est_config_t cfg;
+    tfm_est_detail_t d;
+    char err[256];
+    assert_int_equal(lg_tir_load("lut_gen/tires/tno-205-60r15-mf61.tir", &p, err, sizeof err), 0);
+    lg_mf_tire(&p, "tno-205-60r15-mf61.tir", &tire);
+    lg_tables_options_t o = {1, 0, 0.0, NULL};
+    assert_int_equal(lg_tables_generate(&tire, &o, &set, err, sizeof err), 0);
+    assert_int_equal(tfm_blob_validate(set.blob, (uint32_t)set.blob_len, &b), TFM_BLOB_OK);
+    tfm_blob_table_t t;
+    assert_int_equal(tfm_blob_find_table(&b, TFM_TABLE_SLIDE_TURN, &t), 0);
+    const double turn = ldexp((double)t.data[0], -(int)t.frac_bits);
+    for (uint32_t i = 1u; i < t.length[0] * t.length[1] * t.length[2]; i++) {
+        assert_int_equal(t.data[i], t.data[0]); /* one value for the set */
+    }
+    assert_true(turn > 0.02 && turn < 0.38);
+    /* the same set without it: its id renamed to one tfm_tables.h does not know */
+    uint8_t *copy = malloc(set.blob_len);
+    assert_non_null(copy);
+    memcpy(copy, set.blob, set.blob_len);
+    const uint32_t dir = (uint32_t)copy[20] | ((uint32_t)copy[21] << 8) | ((uint32_t)copy[22] << 16) |
+                         ((uint32_t)copy[23] << 24);
+    int found = 0;
+    for (uint32_t i = 0; i < b.table_count; i++) {
+        uint8_t *e = copy + dir + 20u * i;
+        if (((uint32_t)e[0] | ((uint32_t)e[1] << 8)) == (uint32_t)TFM_TABLE_SLIDE_TURN) {
+            e[0] = 39u;
+            found = 1;
+        }
+    }
+    assert_true(found);
+    const uint32_t crc = tfm_crc32(copy, (uint32_t)set.blob_len - 4u);
+    for (int k = 0; k < 4; k++) {
+        copy[set.blob_len - 4u + (size_t)k] = (uint8_t)(crc >> (8 * k));
+    }
+    assert_int_equal(tfm_blob_validate(copy, (uint32_t)set.blob_len, &bc), TFM_BLOB_OK);
+    tfm_est_default_config(&cfg);
+    cfg.model = (uint32_t)TFM_EST_MODEL_TABLE;
+    double fx_fit = 0.0, fy_fit = 0.0, fx_def = 0.0, fy_def = 0.0;
+    assert_int_equal(tfm_est_init(&est, &b, &cfg, &d), TFM_EST_OK);
+    mf_combined_rms(&est, &p, &fx_fit, &fy_fit);
+    assert_int_equal(tfm_est_init(&est, &bc, &cfg, &d), TFM_EST_OK);
+    mf_combined_rms(&est, &p, &fx_def, &fy_def);
+    printf("  Magic Formula combined slip, table model: SLIDE_TURN %.4f: Fx %.2f %%, Fy %.2f %% of mu Fz RMS; "
+           "the default 0.38: Fx %.2f %%, Fy %.2f %%\n", turn, fx_fit, fy_fit, fx_def, fy_def);
+    assert_true(fy_fit < fy_def);
+    assert_true(fx_fit < fx_def);
+    /* the default model does not read it: the same forces with and without */
+    tfm_est_output_t o1, o2;
+    tfm_est_default_config(&cfg);
+    assert_int_equal(tfm_est_init(&est, &b, &cfg, &d), TFM_EST_OK);
+    step_pair(&est, &o1, 20.0, 0.3, -0.1, 0.05, 4000.0, 1.0);
+    assert_int_equal(tfm_est_init(&est, &bc, &cfg, &d), TFM_EST_OK);
+    step_pair(&est, &o2, 20.0, 0.3, -0.1, 0.05, 4000.0, 1.0);
+    assert_int_equal(o1.wheel[0].fx_q12, o2.wheel[0].fx_q12);
+    assert_int_equal(o1.wheel[0].fy_q12, o2.wheel[0].fy_q12);
+    free(copy);
+    lg_table_set_free(&set);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -582,6 +698,7 @@ int main(void)
         cmocka_unit_test(speed_against_brush),
         cmocka_unit_test(sliding_direction_on_every_shipped_tire),
         cmocka_unit_test(mf_offsets_and_radius_speed),
+        cmocka_unit_test(mf_slide_turn),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

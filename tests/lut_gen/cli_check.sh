@@ -116,10 +116,14 @@ expect 0 "tables from a .tir" "$lg" tables --tire $TIR --out "$tmp/tir" --no-plo
 python3 -c "
 import json
 d=json.load(open('$tmp/out'))
-t=d['tables']; assert len(t)==23 and all(x['ok'] for x in t), [x['name'] for x in t if not x['ok']]
+t=d['tables']; assert len(t)==24 and all(x['ok'] for x in t), [x['name'] for x in t if not x['ok']]
 # the optional tables of a Magic Formula set (core/tfm_tables.h)
-assert {x['name'] for x in t} >= {'rolling_radius_speed', 'fy_brake_curve', 'fy_drive_curve'}, [x['name'] for x in t]
-" && ok "tables from a .tir: 23 tables (the optional three), all within tolerance" || bad "tables from a .tir report"
+names={x['name'] for x in t}
+assert names >= {'rolling_radius_speed', 'fy_brake_curve', 'fy_drive_curve', 'slide_turn'}, sorted(names)
+# SLIDE_TURN: one value for the set, below the 2-D brush's 0.38
+st=[x for x in t if x['name']=='slide_turn'][0]
+assert 0.0 < st['min'] == st['max'] < 0.38, st
+" && ok "tables from a .tir: 24 tables (the optional four), all within tolerance" || bad "tables from a .tir report"
 [ -s "$tmp/tir/tno-205-60r15-mf61.blob" ] && ok "tables from a .tir: blob written" || bad "tables from a .tir: no blob"
 
 [ $fail -eq 0 ] && echo "PASS lut_gen CLI" || echo "FAIL lut_gen CLI"

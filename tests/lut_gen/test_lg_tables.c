@@ -18,6 +18,7 @@
 
 #include "lg_output.h"
 #include "lg_tables.h"
+#include "lg_tables_turn.h"
 #include "lg_tire.h"
 #include "lg_tire_model.h"
 #include "tfm_blob.h"
@@ -422,6 +423,32 @@ static void test_shipped_tires_load_pressure_speed(void **state)
     }
 }
 
+/* lg_tables_slide_turn refuses what it cannot fit (no points, no state, a
+ * road friction or peak that is not positive) with the core's default 0.38 */
+static void test_slide_turn_refuses(void **state)
+{
+    (void)state;
+    double turn = -1.0;
+    assert_int_equal(lg_tables_slide_turn(NULL, 1, &turn), -1);
+    assert_true(turn == 0.38);
+    lg_turn_point_t q;
+    memset(&q, 0, sizeof q);
+    turn = -1.0;
+    assert_int_equal(lg_tables_slide_turn(&q, 0, &turn), -1);
+    assert_true(turn == 0.38);
+    /* no state */
+    q.road_mu = 1.0;
+    q.cx_norm = 20.0;
+    q.cy_norm = 12.0;
+    for (int d = 0; d < 3; d++) {
+        q.mu_peak[d] = 1.0;
+        q.slip_peak[d] = 0.1;
+    }
+    turn = -1.0;
+    assert_int_equal(lg_tables_slide_turn(&q, 1, &turn), -1);
+    assert_true(turn == 0.38);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -432,6 +459,7 @@ int main(void)
         cmocka_unit_test(test_peak_coulomb_closed_form),
         cmocka_unit_test(test_ring_tire_state),
         cmocka_unit_test(test_shipped_tires_load_pressure_speed),
+        cmocka_unit_test(test_slide_turn_refuses),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

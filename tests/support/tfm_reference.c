@@ -18,6 +18,8 @@
  *             in the direction u, Fx0 Fy0 / |(Fy0 ux, Fx0 uy)|,
  *             wa = 3 psi l^2 + t ws0, ws = (1 - t) ws0, ws0 = 1 - 3 l^2 + 2 l^3,
  *             l = 1 - psi, t = min(0.38 / psi, 0.5) / max(psi, 1), psi = |K sigma| / (3 lim)
+ *             (0.38: the core's default, a set without SLIDE_TURN; the synthetic
+ *             sets have none)
  *   friction decay floored at 0.6 (EST_DECAY_FLOOR_Q16).
  *   speed: peak frictions g mu0 with g = max(1 - As D s0, 0.6) at each peak
  *   slip s0 (the peak tables are at zero sliding speed); table model: the
