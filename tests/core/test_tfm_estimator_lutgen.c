@@ -461,6 +461,27 @@ static void step_pair(tfm_est_t *est, tfm_est_output_t *out, double vx, double r
     tfm_est_step(est, &in, out);
 }
 
+/* The shipped .tir into p and its coarse table set into set, validated into b. */
+static void mf_coarse_set(lg_tir_t *p, lg_table_set_t *set, tfm_blob_t *b)
+{
+    lg_tire_t tire;
+    char err[256];
+    assert_int_equal(lg_tir_load("lut_gen/tires/tno-205-60r15-mf61.tir", p, err, sizeof err), 0);
+    lg_mf_tire(p, "tno-205-60r15-mf61.tir", &tire);
+    lg_tables_options_t o = {1, 0, 0.0, NULL};
+    assert_int_equal(lg_tables_generate(&tire, &o, set, err, sizeof err), 0);
+    assert_int_equal(tfm_blob_validate(set->blob, (uint32_t)set->blob_len, b), TFM_BLOB_OK);
+}
+
+/* The blob's CRC-32 (its last 4 bytes) recomputed after an edit. */
+static void reseal(uint8_t *blob, size_t len)
+{
+    const uint32_t crc = tfm_crc32(blob, (uint32_t)len - 4u);
+    for (int k = 0; k < 4; k++) {
+        blob[len - 4u + (size_t)k] = (uint8_t)(crc >> (8 * k));
+    }
+}
+
 /* The optional tables of a Magic Formula set (tfm_tables.h), read by the
  * default model: the rolling radius at the wheel's speed is the file's
  * (MF-Tyre 6.1 free radius, qV1), the lateral force at zero slip angle the
@@ -471,18 +492,12 @@ static void mf_offsets_and_radius_speed(void **st)
     (void)st;
     static lg_tir_t p;
     static lg_table_set_t set;
-    lg_tire_t tire;
     tfm_blob_t b;
     tfm_est_t est;
     tfm_est_output_t out;
     tfm_est_config_t cfg;
     tfm_est_detail_t d;
-    char err[256];
-    assert_int_equal(lg_tir_load("lut_gen/tires/tno-205-60r15-mf61.tir", &p, err, sizeof err), 0);
-    lg_mf_tire(&p, "tno-205-60r15-mf61.tir", &tire);
-    lg_tables_options_t o = {1, 0, 0.0, NULL};
-    assert_int_equal(lg_tables_generate(&tire, &o, &set, err, sizeof err), 0);
-    assert_int_equal(tfm_blob_validate(set.blob, (uint32_t)set.blob_len, &b), TFM_BLOB_OK);
+    mf_coarse_set(&p, &set, &b);
     tfm_est_default_config(&cfg);
     assert_int_equal(tfm_est_init(&est, &b, &cfg, &d), TFM_EST_OK);
     const double fz = 4000.0;
@@ -559,10 +574,7 @@ static void mf_offsets_and_radius_speed(void **st)
             }
         }
         assert_true(found);
-        const uint32_t crc = tfm_crc32(copy, (uint32_t)set.blob_len - 4u);
-        for (int k = 0; k < 4; k++) {
-            copy[set.blob_len - 4u + (size_t)k] = (uint8_t)(crc >> (8 * k));
-        }
+        reseal(copy, set.blob_len);
         tfm_blob_t bc;
         assert_int_equal(tfm_blob_validate(copy, (uint32_t)set.blob_len, &bc), TFM_BLOB_OK);
         assert_int_equal(tfm_est_init(&est, &bc, &cfg, &d), k_want[c]);
@@ -626,18 +638,12 @@ static void mf_slide_turn(void **st)
     (void)st;
     static lg_tir_t p;
     static lg_table_set_t set;
-    lg_tire_t tire;
     tfm_blob_t b;
     tfm_blob_t bc;
     static tfm_est_t est;
     tfm_est_config_t cfg;
     tfm_est_detail_t d;
-    char err[256];
-    assert_int_equal(lg_tir_load("lut_gen/tires/tno-205-60r15-mf61.tir", &p, err, sizeof err), 0);
-    lg_mf_tire(&p, "tno-205-60r15-mf61.tir", &tire);
-    lg_tables_options_t o = {1, 0, 0.0, NULL};
-    assert_int_equal(lg_tables_generate(&tire, &o, &set, err, sizeof err), 0);
-    assert_int_equal(tfm_blob_validate(set.blob, (uint32_t)set.blob_len, &b), TFM_BLOB_OK);
+    mf_coarse_set(&p, &set, &b);
     tfm_blob_table_t t;
     assert_int_equal(tfm_blob_find_table(&b, TFM_TABLE_SLIDE_TURN, &t), 0);
     const double turn = ldexp((double)t.data[0], -(int)t.frac_bits);
@@ -660,10 +666,7 @@ static void mf_slide_turn(void **st)
         }
     }
     assert_true(found);
-    const uint32_t crc = tfm_crc32(copy, (uint32_t)set.blob_len - 4u);
-    for (int k = 0; k < 4; k++) {
-        copy[set.blob_len - 4u + (size_t)k] = (uint8_t)(crc >> (8 * k));
-    }
+    reseal(copy, set.blob_len);
     assert_int_equal(tfm_blob_validate(copy, (uint32_t)set.blob_len, &bc), TFM_BLOB_OK);
     tfm_est_default_config(&cfg);
     cfg.model = (uint32_t)TFM_EST_MODEL_TABLE;
