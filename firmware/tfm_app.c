@@ -325,19 +325,62 @@ TFM_APP_NOINLINE static void map_torque_inputs(tfm_app_t *app)
  * ax the LongAccel of TFM_Accel (m/s^2, Q16.16, clamped to +-100) when ax_ok,
  * else 0.  32-bit arithmetic (|ax dt| <= 6553600 x 200 < 2^31), rounded half
  * away from zero. */
+/* The speed change ax dt, m/s Q16.16, of ax (m/s^2 Q16.16) over d_us
+ * (|d_us| <= 50 ms), in 0.1 ms steps, rounded to nearest (ties away from
+ * zero, as tfm_div_q: one 32-bit division). */
+static int32_t speed_change_q16(int32_t ax_q16, int32_t d_us)
+{
+    const int32_t ax = tfm_clamp_s32(ax_q16, -100 * 65536, 100 * 65536);
+    const int32_t num = ax * (tfm_clamp_s32(d_us, -50000, 50000) / 100); /* Q16.16 x 0.1 ms, |.| < 2^31 */
+    return (num >= 0) ? ((num + 5000) / 10000) : -((5000 - num) / 10000);
+}
+
 static void axle_speed_offsets(const tfm_app_t *app, int32_t ax_q16, uint32_t ax_ok, int32_t dvx_q16[2])
 {
     static const uint32_t speed_slot[2] = {TFM_CAN_WHEEL_SPEED_FRONT_RX_SLOT, TFM_CAN_WHEEL_SPEED_REAR_RX_SLOT};
     const uint32_t t_v = app->rx.slots[TFM_CAN_VEHICLE_MOTION_RX_SLOT].last_good_us;
-    const int32_t ax = tfm_clamp_s32(ax_q16, -100 * 65536, 100 * 65536);
     for (uint32_t a = 0u; a < 2u; a++) {
         /* the modulo-2^32 difference read as signed */
         const int32_t d_us = tfm_clamp_s32((int32_t)(app->rx.slots[speed_slot[a]].last_good_us - t_v),
                                            -TFM_APP_VX_ALIGN_MAX_US, TFM_APP_VX_ALIGN_MAX_US);
-        const int32_t num = ax * (d_us / 100); /* Q16.16 x 0.1 ms */
-        const int32_t dv = (num >= 0) ? ((num + 5000) / 10000) : -((5000 - num) / 10000);
+        const int32_t dv = speed_change_q16(ax_q16, d_us);
         dvx_q16[a] = (int32_t)((uint32_t)dv & mask_if(ax_ok));
     }
+}
+
+/* VehicleSpeed between its 0.01 m/s steps: a complementary filter of the
+ * frames with LongAccel (the speed signal's low frequencies, the
+ * accelerometer's high ones: Higgins 1975, "A comparison of complementary
+ * and Kalman filtering", IEEE Trans. AES-11(3)): at each new TFM_VehicleMotion frame the filtered speed,
+ * moved by ax over the time since the last frame, goes 1 / 2^SHIFT of the
+ * way to the frame's value vb and is held within half a step of vb (the
+ * interval the sender's rounded value stands for, so an accelerometer bias
+ * or a road grade cannot move it further than the step itself).  At a
+ * speed ramp the frames' steps (a slip step of 4e-3 at 2.5 m/s, a third of
+ * mu Fz on ice) are then spread over the frames.  The filtered speed
+ * refers to the frame's time, as the frame's value (axle_speed_offsets
+ * moves it to the wheel speeds' instants).  Restarts at the frame's value
+ * when the speed or ax is invalid (VxUnavailable included) or two frames
+ * are more than TFM_APP_VX_FILTER_GAP_US apart.  Returns the speed the
+ * estimator takes. */
+static int32_t vehicle_speed_filter(tfm_app_t *app, int32_t vb_q16, int32_t ax_q16, uint32_t use)
+{
+    const uint32_t t_v = app->rx.slots[TFM_CAN_VEHICLE_MOTION_RX_SLOT].last_good_us;
+    const uint32_t d_us = t_v - app->vx_filt_us; /* modulo 2^32 */
+    if ((use == 0u) || (app->vx_filt_on == 0u) || (d_us > TFM_APP_VX_FILTER_GAP_US)) {
+        app->vx_filt_q16 = vb_q16;
+        app->vx_filt_us = t_v;
+        app->vx_filt_on = (uint8_t)use;
+    } else if (d_us != 0u) {
+        const int32_t pred = tfm_sat_add_s32(app->vx_filt_q16, speed_change_q16(ax_q16, (int32_t)d_us));
+        const int32_t corr = tfm_mul_q(tfm_sat_sub_s32(vb_q16, pred), (int32_t)(65536u >> TFM_APP_VX_FILTER_SHIFT), 16u);
+        app->vx_filt_q16 = tfm_clamp_s32(tfm_sat_add_s32(pred, corr), vb_q16 - TFM_APP_VX_FILTER_BAND_Q16,
+                                         vb_q16 + TFM_APP_VX_FILTER_BAND_Q16);
+        app->vx_filt_us = t_v;
+    } else {
+        /* the same frame: the filtered value holds */
+    }
+    return (use != 0u) ? app->vx_filt_q16 : vb_q16;
 }
 
 /* Decode the supervised inputs into the estimator's input struct: the raw
@@ -408,6 +451,8 @@ TFM_APP_NOINLINE static void map_inputs(tfm_app_t *app)
         vi->valid |= (TFM_VSE_IN_AX & mask_if(ax_ok)) |
                      (TFM_VSE_IN_AY & mask_if(ok & (uint32_t)(a->qual_ay >= QUAL_USABLE_MIN)));
         axle_speed_offsets(app, vi->ax_q16, ax_ok, in->axle_dvx_q16);
+        const uint32_t vx_ok = (uint32_t)((in->vehicle_valid & (uint32_t)TFM_IN_VEH_VX) != 0u);
+        in->vehicle_vx_q16 = vehicle_speed_filter(app, in->vehicle_vx_q16, vi->ax_q16, vx_ok & ax_ok);
     }
     /* wheel loads */
     {

@@ -163,6 +163,16 @@ extern "C" {
 /** Largest time difference (us) between VehicleSpeed and an axle's wheel
  *  speeds that the vehicle speed is moved by (two frame periods). */
 #define TFM_APP_VX_ALIGN_MAX_US 20000
+/** VehicleSpeed between its steps (tfm_app.c vehicle_speed_filter): at
+ *  each new TFM_VehicleMotion frame the speed predicted with LongAccel over
+ *  the time since the last one moves 1 / 2^TFM_APP_VX_FILTER_SHIFT of the
+ *  way to the frame's value, held within TFM_APP_VX_FILTER_BAND_Q16 of it. */
+#define TFM_APP_VX_FILTER_SHIFT 3u
+/** Half the signal's step (0.01 m/s: DBC VehicleSpeed), m/s Q16.16, rounded down: the
+ *  filtered speed never leaves the interval the sender's value stands for. */
+#define TFM_APP_VX_FILTER_BAND_Q16 327
+/** Frames further apart than this (us) restart the filter at the frame's value. */
+#define TFM_APP_VX_FILTER_GAP_US 30000u
 
 /** Differential of the driven axles (tfm_app_config_t.differential). */
 enum {
@@ -226,6 +236,9 @@ typedef struct {
     uint8_t cal_signed;             /**< 1: the running calibration's signature was verified */
     int32_t mu_transit_q16[2];      /**< path travelled (m, Q16.16) since the left / right front and rear
                                          TFM_RoadMuWheels values differ by more than TFM_APP_MU_AXLE_TOL_Q16 */
+    int32_t vx_filt_q16;            /**< VehicleSpeed filtered with LongAccel, at its frame's time, m/s Q16.16 */
+    uint32_t vx_filt_us;            /**< receive time of the TFM_VehicleMotion frame it belongs to */
+    uint8_t vx_filt_on;             /**< 1: vx_filt_q16 follows the frames (0: restart at the next one) */
 } tfm_app_t;
 
 /** TFM_HealthSecurity goes out in this slot (cycle % 100), with SecOC on only:

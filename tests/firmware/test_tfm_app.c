@@ -13,6 +13,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
 #include <stdlib.h>
 #include <setjmp.h>
 #include <stdio.h>
@@ -29,6 +30,7 @@
 #include "tfm_default_calibration.h"
 #include "../target/vec_firmware_stim.h"
 #include "dbc_reader.h"
+#include <math.h>
 #include <stdlib.h>
 
 typedef struct {
@@ -1267,9 +1269,11 @@ static void injected_mu_wheels_mid_drive_is_not_believed(void **state)
  * frames in the bus schedule of a real car (one input message per 1 ms slot:
  * TFM_WheelSpeedFront at cycle % 10 == 0, ...Rear at 1, TFM_VehicleMotion at
  * 2, TFM_Accel at 3, ...), braking at LongAccel -8 m/s^2 with VehicleSpeed
- * 21 m/s.  VehicleSpeed itself is passed as received; the estimator adds
- * ax (t_axle - t_vx) per axle (axle_dvx_q16), 0 when all arrive in one cycle
- * or LongAccel is not valid. */
+ * 21 m/s.  VehicleSpeed itself is passed as received (through the filter
+ * of vehicle_speed_between_its_steps below: the stim's speed stays constant
+ * under -8 m/s^2, so it sits at the edge of its band, half a step below);
+ * the estimator adds ax (t_axle - t_vx) per axle (axle_dvx_q16), 0 when all
+ * arrive in one cycle or LongAccel is not valid. */
 static void fx_cycle_scheduled(fx_t *x)
 {
     const uint32_t slot = x->app.cycle % 10u;
@@ -1284,7 +1288,8 @@ static void fx_cycle_scheduled(fx_t *x)
 static void assert_axle_offsets(const fx_t *x, int32_t front_q16, int32_t rear_q16)
 {
     const tfm_est_input_t *in = tfm_app_inputs(&x->app);
-    assert_int_equal(in->vehicle_vx_q16, 1376256); /* 21 m/s, as received */
+    const int32_t band = (x->v.qual_ax >= 2u && x->v.vx_unavailable == 0u) ? TFM_APP_VX_FILTER_BAND_Q16 : 0;
+    assert_int_equal(in->vehicle_vx_q16, 1376256 - band); /* 21 m/s as received, less the band under -8 m/s^2 */
     assert_int_equal(in->axle_dvx_q16[0], front_q16);
     assert_int_equal(in->axle_dvx_q16[1], rear_q16);
 }
@@ -1327,6 +1332,59 @@ static void vehicle_speed_is_aligned_with_each_axle(void **state)
         fx_cycle_scheduled(&g);
     }
     assert_axle_offsets(&g, 1049, 524);
+}
+
+/* VehicleSpeed between its 0.01 m/s steps (tfm_app.c vehicle_speed_filter):
+ * a launch at 0.5 m/s^2 from 2.5 m/s (TCS on ice, where a slip step of the
+ * signal's resolution is a third of mu Fz), the frames in the bus schedule,
+ * VehicleSpeed rounded to 0.01 m/s as a sender does, LongAccel exact: once
+ * settled the estimator's speed is within 1.5 mm/s of the true speed at the
+ * frame's time where the frames are up to 5 mm/s off; with a LongAccel
+ * bias of +1 m/s^2 (or a 10 % grade) it stays within the half step of each
+ * frame; with LongAccel invalid the frame's value is taken as it is. */
+static double ramp_speed(uint32_t cycle)
+{
+    return 2.5 + 0.47 * (double)cycle / 1000.0;
+}
+
+static void ramp_cycles(fx_t *x, uint32_t n, int16_t ax_raw, double *err_filt, double *err_raw)
+{
+    *err_filt = 0.0;
+    *err_raw = 0.0;
+    for (uint32_t k = 0; k < n; k++) {
+        const uint32_t c = x->app.cycle;
+        x->v.vx = (int16_t)lrint(ramp_speed(c) * 100.0);
+        x->v.ax = ax_raw;
+        fx_cycle_scheduled(x);
+        if ((c % 10u) >= 2u && (c % 10u) < 9u) { /* VehicleMotion of cycle c - c % 10 + 2 in force */
+            const uint32_t cf = c - (c % 10u) + 2u;
+            const double v_in = tfm_app_inputs(&x->app)->vehicle_vx_q16 / 65536.0;
+            *err_filt = fmax(*err_filt, fabs(v_in - ramp_speed(cf)));
+            *err_raw = fmax(*err_raw, fabs((double)lrint(ramp_speed(cf) * 100.0) / 100.0 - ramp_speed(cf)));
+        }
+    }
+}
+
+static void vehicle_speed_between_its_steps(void **state)
+{
+    (void)state;
+    fx_init(&g);
+    stim_default_values(&g.v);
+    g.v.qual_ax = 3u;
+    double ef, er;
+    ramp_cycles(&g, 500u, 47, &ef, &er);   /* settle: every input received, the filter started */
+    ramp_cycles(&g, 1000u, 47, &ef, &er);
+    print_message("exact LongAccel: filtered speed within %.4f m/s of the truth, the frames %.4f\n", ef, er);
+    assert_true(er > 0.0045);
+    assert_true(ef < 0.0015);
+    ramp_cycles(&g, 1000u, 147, &ef, &er); /* LongAccel 1 m/s^2 high */
+    print_message("LongAccel +1 m/s^2: within %.4f m/s\n", ef);
+    assert_true(ef <= er + (TFM_APP_VX_FILTER_BAND_Q16 + 1) / 65536.0); /* the band, and the frame value in Q16.16 */
+    assert_true(ef > 0.0015); /* the bias shows, but only within the band */
+    g.v.qual_ax = 0u;                      /* LongAccel Invalid: the frames as they are */
+    ramp_cycles(&g, 20u, 47, &ef, &er);    /* (the Accel frame that says so arrives) */
+    ramp_cycles(&g, 100u, 47, &ef, &er);
+    assert_true(fabs(ef - er) <= 1.0 / 65536.0); /* the frame value in Q16.16 */
 }
 
 /* A second sender of TFM_WheelLoads 0.3 ms ahead of (here: in the same 1 ms
@@ -1465,6 +1523,7 @@ int main(void)
         cmocka_unit_test(deterministic),
         cmocka_unit_test(injected_mu_wheels_mid_drive_is_not_believed),
         cmocka_unit_test(vehicle_speed_is_aligned_with_each_axle),
+        cmocka_unit_test(vehicle_speed_between_its_steps),
         cmocka_unit_test(second_sender_escalates_to_a_supervision_fault),
         cmocka_unit_test(second_sender_on_the_last_input_slot),
         cmocka_unit_test(dbc_stated_start_values_match_the_ecu),
