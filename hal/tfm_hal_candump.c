@@ -637,6 +637,10 @@ int tfm_hal_candump_open(tfm_hal_candump_reader_t *r, const char *path)
         return -1;
     }
     r->owns_fp = 1;
+    /* the reader reads blocks of its own (r->buf): unbuffered, fread reads
+     * them from the file directly instead of copying each out of a stdio
+     * buffer (the copy was ~1 % of the host replay's time) */
+    (void)setvbuf(r->fp, NULL, _IONBF, 0u);
     return 0;
 }
 

@@ -94,7 +94,6 @@ typedef struct {
     unsigned reports[8];
     int realtime;               /* frames are sent as logged, not filtered */
     const tfm_can_message_t *by_id[TFM_CAN_SFF_MASK + 1u]; /* tfm_can_message_by_id of every 11-bit id */
-    char buf[1u << 20];         /* stdio buffer of the log */
 } log_in_t;
 
 /* in->by_id[id] = tfm_can_message_by_id(id) for every 11-bit id (once per run:
@@ -421,9 +420,6 @@ int hs_replay_run(const hs_replay_config_t *cfg, const char *path, FILE *out, hs
         free(in);
         free(app);
         return -1;
-    }
-    if (strcmp(path, "-") != 0) {
-        (void)setvbuf(in->r.fp, in->buf, _IOFBF, sizeof in->buf);
     }
     replay_io_t *io = calloc(1u, sizeof *io);
     if (io == NULL) {

@@ -369,8 +369,6 @@ static int bench_replay(const char *path, double log_s, replay_result_t *r)
         fprintf(stderr, "tirefm_bench: %s\n", rd.err);
         return -1;
     }
-    static char rbuf[1u << 20];
-    setvbuf(rd.fp, rbuf, _IOFBF, sizeof rbuf);
     tfm_hal_candump_rec_t rec;
     uint64_t p0 = now_ns(CLOCK_MONOTONIC), np = 0u;
     while (tfm_hal_candump_next(&rd, &rec) == 1) {
