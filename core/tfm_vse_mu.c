@@ -572,8 +572,10 @@ VSE_MU_OUT_OF_LINE static void grid_cue(tfm_vse_mu_model_t *m, uint32_t a, const
     const uint32_t fz_n_u = fz_u >> 12;
     const int32_t fz_n = (int32_t)fz_n_u;
     const tfm_axis_t *al = &m->load;
-    const uint32_t load_frac = (uint32_t)(m->load_shift + 12);               /* the axis's frac bits, 0 .. 24 */
-    const uint32_t slip_frac = (uint32_t)(m->slip_shift + 16);               /* 0 .. 30 */
+    const int32_t load_frac_s = m->load_shift + 12;                          /* the axis's frac bits, 0 .. 24 */
+    const int32_t slip_frac_s = m->slip_shift + 16;                          /* 0 .. 30 */
+    const uint32_t load_frac = (uint32_t)load_frac_s;
+    const uint32_t slip_frac = (uint32_t)slip_frac_s;
     const uint32_t curve_frac = 16u - m->curve_shift;                        /* the curve values' frac bits */
     const int32_t fz_raw = tfm_clamp_s32(tfm_convert_q(fz, 12u, load_frac), al->breakpoints[0],
                                          al->breakpoints[al->length - 1u]);
