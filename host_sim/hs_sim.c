@@ -277,6 +277,21 @@ int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
             sens.drive_axle_nm[0] = rd.drive_axle_nm[0];
             sens.drive_axle_nm[1] = rd.drive_axle_nm[1];
             sens.hints_absent = HS_HINT_ALL & ~opt->truth_hints;
+            /* diagnosis (HS_EXACT_*): single bus signals as the truth-fed mode sends them */
+            for (int w = 0; w < HS_WHEELS; w++) {
+                sens.wheel_omega_rps[w] = (opt->exact & HS_EXACT_TONE) != 0u ? st.omega_rps[w] : sens.wheel_omega_rps[w];
+                sens.brake_kpa[w] = (opt->exact & HS_EXACT_BRAKE) != 0u ? 100.0 * st.brake_bar[w] : sens.brake_kpa[w];
+            }
+            if ((opt->exact & HS_EXACT_ACCEL) != 0u) {
+                sens.long_accel_mps2 = st.ax_mps2;
+                sens.lat_accel_mps2 = st.ay_mps2;
+                sens.yaw_rate_rps = st.yaw_rate_rps;
+            }
+            if ((opt->exact & HS_EXACT_DRIVE) != 0u) {
+                sens.master_kpa = 100.0 * in.driver_brake_bar;
+                sens.drive_axle_nm[0] = drive_axle_prev[0];
+                sens.drive_axle_nm[1] = drive_axle_prev[1];
+            }
         }
         if (opt->ecu.exchange != NULL) {
             if (opt->ecu.exchange(opt->ecu.ctx, &sens, &est) < 0) {
@@ -394,6 +409,15 @@ int hs_sim_run(const hs_scenario_t *sc, const hs_vehicle_params_t *veh,
                 vmax = fmax(vmax, ci.wheel_speed_mps[w]);
             }
             ci.vehicle_speed_mps = (opt->ecu.exchange != NULL && est.v_ref_valid && !mu_free) ? est.v_ref_mps : vmax;
+            /* diagnosis (HS_EXACT_ABS_*): single ABS inputs as in the truth-fed mode */
+            for (int w = 0; w < HS_WHEELS; w++) {
+                if ((opt->exact & HS_EXACT_ABS_WHEEL) != 0u) {
+                    ci.wheel_speed_mps[w] = st.omega_rps[w] * st.rolling_radius_m[w];
+                    ci.wheel_accel_valid = 0;
+                }
+                ci.fz_n[w] = (opt->exact & HS_EXACT_ABS_FZ) != 0u ? sens.fz_n[w] : ci.fz_n[w];
+            }
+            ci.vehicle_speed_mps = (opt->exact & HS_EXACT_ABS_VX) != 0u ? st.vx_mps : ci.vehicle_speed_mps;
         }
         if (controller == HS_CTRL_ABS && mu_free) {
             if (!abs_started) {

@@ -70,6 +70,23 @@ typedef struct {
                                           the values above) */
 } hs_sensors_t;
 
+/** Diagnosis (hs_sim_options_t.exact, tirefm_sim --exact): single signals of the
+ *  estimated / mu-free mode taken exact from the plant, to measure what each
+ *  real sensor or estimate costs.  ECU side: the bus signals as the truth-fed
+ *  mode sends them; ABS side: the reference ABS's inputs as in truth-fed (it
+ *  then uses the truth: a diagnosis, never a mode of the product). */
+enum {
+    HS_EXACT_TONE = 1u << 0,      /**< wheel speeds on the bus: the plant's Omega (no tone wheel) */
+    HS_EXACT_ACCEL = 1u << 1,     /**< ax, ay, yaw rate: no noise (nor bias) */
+    HS_EXACT_BRAKE = 1u << 2,     /**< wheel-circuit pressures: no gain error, no noise */
+    HS_EXACT_DRIVE = 1u << 3,     /**< master-cylinder pressure and drive torque: no noise, no torque error */
+    HS_EXACT_ABS_WHEEL = 1u << 4, /**< the ABS's wheel speeds: Omega x the rolling radius, differentiated per
+                                       period by the ABS (no tone wheel, no conditioning) */
+    HS_EXACT_ABS_VX = 1u << 5,    /**< the ABS's speed reference: the vehicle speed (not the module's v_ref) */
+    HS_EXACT_ABS_FZ = 1u << 6,    /**< the ABS's wheel loads: the truth (not the module's estimate) */
+    HS_EXACT_ALL = 0x7Fu
+};
+
 /** The optional hints of the bus (hs_sensors_t.hints_absent, hs_sim_options_t.truth_hints). */
 enum {
     HS_HINT_VX = 1u << 0,     /**< TFM_VehicleMotion VehicleSpeed (absent: VxUnavailable 1, VehicleSpeed 0) */
@@ -134,6 +151,7 @@ typedef struct {
     unsigned truth_hints;            /**< HS_HINT_* sent from the truth in the estimated and mu-free modes (the
                                           scenario's truth_on_bus; every hint in truth-fed) */
     hs_sensor_config_t sensors;      /**< the real sensors of the estimated and mu-free modes */
+    unsigned exact;                  /**< HS_EXACT_* (0): diagnosis, single signals of those modes exact */
     int axle_only;                   /**< -1 both axles brake; 0 / 1: only the front / rear axle (the other's
                                           valves dump; the constant-pressure runs of the adhesion search) */
 } hs_sim_options_t;

@@ -67,6 +67,19 @@ static const char USAGE[] =
     "                  axle, relative, each -0.5..0.5 (default 0.10,-0.10), to measure\n"
     "                  the estimators' sensitivity to it (summary.json sensors)\n"
     "                  e.g. --brake-gain-error 0,0 host_sim/scenarios/split_mu_braking.scn\n"
+    "  --exact LIST    diagnosis of the estimated / mu-free mode: take the signals of\n"
+    "                  LIST (comma-separated) exact from the plant, as truth-fed does, to\n"
+    "                  measure what each real sensor or estimate costs. On the bus:\n"
+    "                  tone (wheel speeds), accel (ax, ay, yaw rate), brake (wheel\n"
+    "                  pressures), drive (master cylinder, drive torque); the reference\n"
+    "                  ABS's inputs (it then uses the truth): abs-wheel (its wheel speeds\n"
+    "                  Omega x rolling radius, differentiated per period), abs-vx (its speed\n"
+    "                  reference the vehicle speed), abs-fz (its loads the truth)\n"
+    "                  (summary.json sensors.exact; the scenario's truth_on_bus adds hints)\n"
+    "                  e.g. --exact abs-wheel host_sim/scenarios/wet_braking.scn\n"
+    "  --tone-teeth N  teeth of the simulated tone wheels, 20..200 (default 48; the\n"
+    "                  ECU's sensor-delay compensation keeps assuming 48)\n"
+    "                  e.g. --tone-teeth 96 host_sim/scenarios/dry_braking.scn\n"
     "  --no-plots      skip gnuplot\n"
     "  --no-reference  skip the locked-wheel reference run\n"
     "  --vehicle-mu    do not send the per-wheel road friction (TFM_RoadMuWheels):\n"
@@ -106,7 +119,42 @@ typedef struct {
     int vehicle_mu_only;
     int mode;                    /**< hs_mode_t */
     double brake_gain_error[2];  /**< the sensors' brake-gain error per axle (hs_sensors.h) */
+    unsigned exact;              /**< HS_EXACT_* of --exact */
+    int tone_teeth;              /**< --tone-teeth (0: the sensors' default) */
 } options_t;
+
+/* The words of --exact and their HS_EXACT_* bits (summary.json sensors.exact). */
+static const struct {
+    const char *word;
+    unsigned bit;
+} EXACT_WORDS[] = {{"tone", HS_EXACT_TONE},   {"accel", HS_EXACT_ACCEL},         {"brake", HS_EXACT_BRAKE},
+                   {"drive", HS_EXACT_DRIVE}, {"abs-wheel", HS_EXACT_ABS_WHEEL}, {"abs-vx", HS_EXACT_ABS_VX},
+                   {"abs-fz", HS_EXACT_ABS_FZ}};
+#define N_EXACT_WORDS (sizeof EXACT_WORDS / sizeof EXACT_WORDS[0])
+
+/* "tone,abs-wheel" -> HS_EXACT_* bits; -1 at an unknown or empty word. */
+static int parse_exact(const char *list, unsigned *bits)
+{
+    *bits = 0u;
+    const char *p = list;
+    for (;;) {
+        const size_t n = strcspn(p, ",");
+        size_t i;
+        for (i = 0; i < N_EXACT_WORDS; i++) {
+            if (n == strlen(EXACT_WORDS[i].word) && strncmp(p, EXACT_WORDS[i].word, n) == 0) {
+                break;
+            }
+        }
+        if (i == N_EXACT_WORDS) {
+            return -1;
+        }
+        *bits |= EXACT_WORDS[i].bit;
+        if (p[n] == '\0') {
+            return 0;
+        }
+        p += n + 1;
+    }
+}
 
 static const char *const MODE_NAMES[3] = {"estimated", "truth-fed", "mu-free"};
 
@@ -213,6 +261,8 @@ static hs_sim_options_t run_options(const options_t *o, hs_truth_t *truth, hs_ec
     opt.mode = o->mode;
     opt.sensors.brake_gain_error[0] = o->brake_gain_error[0];
     opt.sensors.brake_gain_error[1] = o->brake_gain_error[1];
+    opt.sensors.tone_teeth = o->tone_teeth > 0 ? o->tone_teeth : opt.sensors.tone_teeth;
+    opt.exact = o->exact;
     return opt;
 }
 
@@ -291,7 +341,7 @@ static void json_wheels(FILE *f, const char *key, const double v[HS_WHEELS])
 int main(int argc, char **argv)
 {
     options_t o = {"build/run", NULL, "lut_gen/tires/p205-55r16.tire", NULL, 0, 0, 0, 0, 240.0, 1, 0, NULL, 0, 1, 5, 0,
-                   HS_MODE_ESTIMATED, {0.0, 0.0}};
+                   HS_MODE_ESTIMATED, {0.0, 0.0}, 0u, 0};
     {
         hs_sensor_config_t sd;
         hs_sensor_config_default(&sd);
@@ -349,6 +399,20 @@ int main(int argc, char **argv)
             }
             o.brake_gain_error[0] = ef;
             o.brake_gain_error[1] = er;
+        } else if (strcmp(a, "--exact") == 0 && i + 1 < argc) {
+            if (parse_exact(argv[++i], &o.exact) != 0) {
+                fprintf(stderr, "tirefm_sim: --exact: `%s` is not a comma-separated list of tone, accel, brake, drive, "
+                                "abs-wheel, abs-vx, abs-fz\n", argv[i]);
+                return 2;
+            }
+        } else if (strcmp(a, "--tone-teeth") == 0 && i + 1 < argc) {
+            char *end;
+            const long n = strtol(argv[++i], &end, 10);
+            if (*end != '\0' || end == argv[i] || n < 20 || n > HS_TONE_TEETH_MAX) {
+                fprintf(stderr, "tirefm_sim: --tone-teeth: `%s` is not 20..%d\n", argv[i], HS_TONE_TEETH_MAX);
+                return 2;
+            }
+            o.tone_teeth = (int)n;
         } else if (strcmp(a, "--if") == 0 && i + 1 < argc) {
             o.iface = argv[++i];
         } else if (strcmp(a, "--substeps") == 0 && i + 1 < argc) {
@@ -443,10 +507,16 @@ int main(int argc, char **argv)
     fprintf(json, "{\"model\": \"%s\", \"combine\": \"%s\", \"tire\": \"%s\", "
                   "\"truth\": {\"kind\": \"%s\", \"file\": \"%s\", \"pressure_kpa\": %.1f}, "
                   "\"tables\": {\"source\": \"%s\", \"tire_id\": \"%s\"}, "
-                  "\"sensors\": {\"brake_gain_error\": [%.3f, %.3f]}, \"scenarios\": [",
+                  "\"sensors\": {\"brake_gain_error\": [%.3f, %.3f], \"tone_teeth\": %d, \"exact\": [",
             tfm_app_opt_model_name((uint32_t)o.model), tfm_app_opt_combine_name((uint32_t)o.combine), o.tire, truth_kind, o.tire,
             o.pressure_kpa, o.tables != NULL ? o.tables : "built-in", tables_id, o.brake_gain_error[0],
-            o.brake_gain_error[1]);
+            o.brake_gain_error[1], o.tone_teeth > 0 ? o.tone_teeth : 48);
+    for (size_t j = 0, n = 0; j < N_EXACT_WORDS; j++) {
+        if ((o.exact & EXACT_WORDS[j].bit) != 0u) {
+            fprintf(json, "%s\"%s\"", n++ ? ", " : "", EXACT_WORDS[j].word);
+        }
+    }
+    fputs("]}, \"scenarios\": [", json);
 
     if (o.iface != NULL) {
         printf("tirefm_sim: truth tire %s at %.0f kPa, ECU in the loop on %s (real time)\n\n", o.tire, o.pressure_kpa, o.iface);
