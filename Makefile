@@ -390,7 +390,8 @@ test-integration: test-lut-cli
 test-lut-cli: deps-py $(BUILD)/host/bin/lut_gen
 	@tests/lut_gen/cli_check.sh $(BUILD)/host/bin/lut_gen
 # test-sim-cli (integration): tests/host_sim/sim_cli_check.sh - tirefm_sim's
-# --brake-gain-error (range, summary.json sensors, the default unchanged).
+# --brake-gain-error, --exact, --tone-teeth (range, summary.json sensors, the
+# default unchanged, the truth-fed run untouched).
 .PHONY: test-sim-cli
 test-integration: test-sim-cli
 test-sim-cli: deps-py $(BUILD)/host/bin/tirefm_sim
