@@ -200,7 +200,8 @@ tfm_est_status_t tfm_est_parse_tables(tfm_est_tables_t *set, const tfm_blob_t *b
         }
     }
     /* the optional tables (tfm_tables.h): checked like the others when the
-     * blob has them, else NULL (their terms are then 0) */
+     * blob has them, else NULL (their terms are then 0; SLIDE_TURN's the
+     * table model's default share) */
     for (uint32_t k = 0u; (k < TFM_EST_OPT_TABLES) && (st == TFM_EST_OK); k++) {
         static const uint8_t k_opt_unit[TFM_EST_OPT_TABLES] = {TFM_UNIT_METRE, TFM_UNIT_NONE, TFM_UNIT_NONE,
                                                                TFM_UNIT_NONE};

@@ -24,10 +24,12 @@
  * Optional tables (TFM_TABLE_SET_OPTIONAL_*): written by lut_gen only for a
  * tire that has them (a Magic Formula .tir: its ply-steer / conicity and
  * combined-slip lateral force at zero slip angle, its speed-dependent free
- * radius, its combined-slip force direction); the physical models are symmetric in slip angle and their radius
- * does not depend on speed, so their sets omit them, and a set without them
- * runs as if they were zero (the blob format is unchanged: a core that does
- * not know them ignores them).
+ * radius, its combined-slip force direction); the physical models are
+ * symmetric in slip angle and their radius does not depend on speed, so
+ * their sets omit them, and a set without them runs as if they were zero,
+ * SLIDE_TURN excepted: without it the table model takes its built-in turning
+ * share 0.38 (tfm_estimator_curve.c).  The blob format is unchanged: a core
+ * that does not know them ignores them.
  */
 #ifndef TFM_TABLES_H
 #define TFM_TABLES_H

@@ -295,6 +295,12 @@ uint32_t tfm_vse_background(tfm_vse_t *est)
     uint32_t did = 0u;
     if ((est != NULL) && (est->initialized == VSE_INITIALIZED) && (est->mu.cue_ready == 0u)) {
         tfm_vse_mu_cue_build(&est->mu);
+        /* the cue's sums belong to the grids they were taken on: restart
+         * them (its offsets, learnt in free rolling, stay) */
+        est->gentle.sum_f = 0;
+        est->gentle.sum_lo = 0;
+        est->gentle.sum_hi = 0;
+        est->gentle.n = 0u;
         did = 1u;
     }
     return did;

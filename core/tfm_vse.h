@@ -45,7 +45,7 @@
  *    (8 ms with the default n = 2).  The torque is filtered by the same two
  *    stages, so Fx refers to one instant (t - 2 tau).
  *  4 Friction potential (tfm_vse_mu.c): per axle, uniform grids built at
- *    init from the calibration (MU_PEAK_BRAKE, SLIP_PEAK_BRAKE, the
+ *    init (those of (e) by tfm_vse_background) from the calibration (MU_PEAK_BRAKE, SLIP_PEAK_BRAKE, the
  *    MUX_BRAKE_CURVE decline past the peak) give mu(peak |Fx|/Fz), the peak
  *    slip of a candidate mu and the curve's decline; the measured
  *    f = |Fx| / Fz (referred to the grids' pressure and load to first order)
@@ -69,13 +69,13 @@
  *    slip, dry -> ice) and never below the truth while the errors are within
  *    their bounds (the utilization cue: where the curve already depends on
  *    mu); (e) in gentle braking (|Fx|/Fz 0.15..0.45, 100..600 ms after
- *    >= 200 ms of free rolling) the slip-slope cue of Gustafsson 1997,
+ *    >= 200 ms of free rolling in a row) the slip-slope cue of Gustafsson 1997,
  *    Automatica 33(6), as the vehicle-level classification of Mueller,
  *    Uchanski & Hedrick 2003, ASME JDSMC 125(4): the slip each wheel needs
  *    (below its offset learnt in free rolling, the filter's lag removed)
  *    against the curve table of mu ~0.6 and ~1.0 at its load, for the
- *    force sum |Fx| / sum Fz from the accelerometer (less its free-rolling
- *    value: bias and coast-down), interpolated to a mu that mu_hat moves
+ *    force sum |Fx| / sum Fz from the accelerometer (less its bias and
+ *    its free-rolling coast-down, scaled with v^2), interpolated to a mu that mu_hat moves
  *    toward with a confidence of at most 0.375 (a weak cue; skipped while
  *    the two wheels of an axle slip differently: split friction).  Not while the wheel's
  *    pressure reads ~0 with the driver braking (item 6's stuck-at-zero

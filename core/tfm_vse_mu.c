@@ -563,8 +563,8 @@ static uint32_t nearest_mu_node(const tfm_vse_mu_model_t *m, int32_t target_q16)
  * each read at the slip:
  *   c(fz)          = v_L + (v_L+1 - v_L) f        (f the load fraction),
  *   d(c Fz) / dFz  = c(fz) + fz (v_L+1 - v_L) / (Fz_L+1 - Fz_L)
- * (exact for the bilinear table inside the interval).  Two 1-D reads per
- * grid value, three divisions per axle. */
+ * (exact for the bilinear table inside the interval).  Two 1-D reads and
+ * a slip prelookup per grid value, three tfm_div_q per axle. */
 VSE_MU_OUT_OF_LINE static void grid_cue(tfm_vse_mu_model_t *m, uint32_t a, const uint32_t jm[2], int32_t fz_mean_n)
 {
     const int32_t fz = m->fz_ref_q12[a];
@@ -625,19 +625,21 @@ void tfm_vse_mu_cue_build(tfm_vse_mu_model_t *m)
 #define CUE_TO_STEPS    600u     /* ... to 600 ms (the reference extrapolates ax meanwhile: its drift stays small,
                                     and the speed, so the coast-down, changes little) */
 #define CUE_F_MIN_Q16   9830     /* vehicle |Fx|/Fz 0.15 .. */
-#define CUE_F_MAX_Q16   29491    /* .. 0.45: gentle braking (<= 3.9 m/s^2 = 0.40 g: Mueller et al. 2003) */
+#define CUE_F_MAX_Q16   29491    /* .. 0.45: gentle braking (<= 3.9 m/s^2 = 0.40 g, Mueller et al. 2003, with
+                                    room for the force's noise) */
 #define CUE_DK_MIN_Q16  131      /* the wheel's slip below its offset 0.2 % .. */
 #define CUE_DK_MAX_Q16  2621     /* .. 4 % (the stable side of every road but ice) */
-#define CUE_N_MIN       64u      /* samples (256 ms) before the cue acts */
-#define CUE_LEARN       200u     /* free-rolling steps before the offsets count as learnt (ax0: 12 time constants) */
+#define CUE_N_MIN       64u      /* samples (one per step, of the step's slot wheel: 64 ms) before the cue acts */
+#define CUE_LEARN       200u     /* consecutive free-rolling steps before the offsets count as learnt
+                                    (ax0: 12 time constants) */
 #define CUE_SIDE_Q16    328      /* |dk - dk of the other wheel of the axle| <= 0.5 %: one road under the axle */
 #define CUE_CONF_Q16    24576    /* 0.375: the confidence of this weak cue (below the 0.5 of a bound) */
 #define CUE_SUM_SHIFT   9u       /* the sums (< 2^28: <= 501 samples of < 2^19) to < 2^19 before the ratio */
+#define CUE_C_MAX_Q16   524287   /* 2^19 - 1: a sample of the curves held below 8 |Fx| / Fz_mean */
 #define INV_G_Q16       6683     /* 1 / 9.80665 m/s^2, s^2/m, Q16.16 */
 #define SINCE_SAT       60000u
 #define CUE_DFZ_MAX_Q12 (8191 * 4096) /* the load's departure from the static one held within +-8191 N */
 #define CUE_DEC_MAX_Q16 (16 * 65536)  /* decelerations held within +-16 m/s^2 */
-#define CUE_FREE_ROLL_BIT 6u          /* TFM_VSE_V_FREE_ROLL */
 
 /* 1 if x <= span as unsigned words (x = value - lo: lo <= value <= lo + span). */
 static inline uint32_t in_range(uint32_t x, uint32_t span) { return (x <= span) ? 1u : 0u; }
@@ -652,10 +654,11 @@ static inline uint32_t in_range(uint32_t x, uint32_t span) { return (x <= span) 
  * the slip stiffness does not depend on the road, as in the Magic Formula:
  * Pacejka 2012, sec. 4.3.2), so each measurement enters referred to free
  * rolling, where its error is learnt:
- *   f     = (a0 (v / v0)^2 - a) / g, a the accelerometer through the two
- *           filter stages and a0 its value learnt in free rolling at the
- *           reference speed v0 (the bias and the coast-down, taken as
- *           aerodynamic, cancel; no brake gain enters): sum |Fx| / sum Fz;
+ *   f     = (b + (a0 - b) (v / v0)^2 - a) / g, a the accelerometer through
+ *           the two filter stages, a0 its value learnt in free rolling at
+ *           the reference speed v0 and b the estimator's learnt bias (the
+ *           bias and the coast-down, taken as aerodynamic, cancel; no brake
+ *           gain enters): sum |Fx| / sum Fz;
  *   dk_i  = delta_i - (kappa_i - d 2 tau / v), the slip of wheel i below its
  *           offset delta_i learnt in free rolling (radius and reference
  *           errors cancel), kappa_i taken at t - 2 tau against the reference
@@ -664,17 +667,18 @@ static inline uint32_t in_range(uint32_t x, uint32_t span) { return (x <= span) 
  *   c_L, c_H = the curve table at the wheel's load and dk_i for the road
  *           frictions mu_L ~ 0.6 and mu_H ~ 1.0 times the wheel's load over
  *           the mean static load (the sums then compare with sum |Fx| /
- *           sum Fz), from the init's grids (model_t.cue_c0_q14: 0.39 % of
+ *           sum Fz), from the grids tfm_vse_background built
+ *           (model_t.cue_c0_q14: 0.39 % of
  *           slip apart; to first order in the load about the static one,
  *           cue_c1_q14).
- * From 100 to 600 ms after at least 200 ms of free rolling, while 0.15 <=
+ * From 100 to 600 ms after at least 200 ms of free rolling in a row, while 0.15 <=
  * f <= 0.45, 0.2 % <= dk_i <= 4 %, dk_i within 0.5 % of the other wheel of
  * its axle (one road under the car: not split friction) and the wheel's gate
  * open, the sums S_f, S_L, S_H of those values over the wheels' slots give
  * the cue
  *   mu_c = mu_H - (mu_H - mu_L) (S_H - S_f) / (S_H - S_L)
  * (linear in the curve between the two roads, held within mu_H - 2 (mu_H -
- * mu_L) .. mu_H + (mu_H - mu_L)); after 64 samples each slot moves its
+ * mu_L) .. mu_H + (mu_H - mu_L)); after 64 samples (64 ms) each slot moves its
  * wheel's mu_hat a quarter of the way to mu_c and its confidence an eighth
  * of the way to 0.375, while that confidence is at most 0.375 (a stronger
  * cue's estimate stays).  After the window mu_hat holds (the confidence
@@ -691,16 +695,22 @@ uint32_t tfm_vse_mu_gentle(tfm_vse_t *est, const tfm_vse_output_t *out)
     const uint32_t w = est->tick & (TFM_VSE_SLOTS - 1u);
     const uint32_t a = w >> 1;
     tfm_vse_wheel_state_t *s = &est->w[w];
-    const uint32_t free_roll = (out->status >> CUE_FREE_ROLL_BIT) & 1u;    /* TFM_VSE_V_FREE_ROLL */
+    const uint32_t free_roll = vse_nz(out->status & (uint32_t)TFM_VSE_V_FREE_ROLL);
     const int32_t a2 = est->a2_q16;                                          /* |.| <= 30 m/s^2 (< 2^21) */
     g->ax0_q16 += vse_sel(free_roll, vse_asr(a2 - g->ax0_q16, 4u), 0);
     g->inv_v0_q16 = vse_sel(free_roll, est->inv_v_q16, g->inv_v0_q16);
+    /* consecutive free-rolling steps: counted on from the last step's if
+     * that one rolled freely too (since 0), else from 1 */
+    const uint32_t run = vse_usel(vse_nz(g->since), 1u, vse_umin(g->learnt + 1u, SINCE_SAT));
+    g->learnt = vse_usel(free_roll, run, g->learnt);
     g->since = vse_usel(free_roll, 0u, vse_umin(g->since + 1u, SINCE_SAT));
-    g->learnt = vse_umin(g->learnt + free_roll, SINCE_SAT);
-    /* the coast-down at this speed: a0 (v / v0)^2 (aerodynamic drag) */
+    /* the free-rolling ax at this speed: the bias b plus the coast-down
+     * learnt at v0 scaled by (v / v0)^2 (aerodynamic drag):
+     * b + (a0 - b) (v / v0)^2 */
     const uint32_t r = (uint32_t)vse_clamp(vse_mulr(out->v_ref_q16, g->inv_v0_q16, 16u), 0, VSE_ONE_Q16 - 1);
-    const int32_t r2 = (int32_t)((r * r) >> 16);                             /* Q16, < 1 */
-    const int32_t a0 = vse_mulr(g->ax0_q16, r2, 16u);
+    const int32_t r2 = (int32_t)(((r * r) + 32768u) >> 16);                 /* Q16, <= 1 (r^2 + 2^15 < 2^32) */
+    const int32_t b = vse_clamp(est->ax_bias_q16, -CUE_DEC_MAX_Q16, CUE_DEC_MAX_Q16);
+    const int32_t a0 = b + vse_mulr(g->ax0_q16 - b, r2, 16u);             /* |ax0|, |b| < 2^21 */
     const int32_t dec = vse_clamp(a0 - a2, -CUE_DEC_MAX_Q16, CUE_DEC_MAX_Q16); /* < 2^20 */
     const int32_t f = vse_asr(vse_asr(dec, 4u) * INV_G_Q16, 12u);           /* (a0 - a) / g, Q16: |product| < 2^29 */
     /* the slip at the reference's instant: d 2 tau / v, 2 tau = 2^(n+1) ms,
@@ -711,7 +721,7 @@ uint32_t tfm_vse_mu_gentle(tfm_vse_t *est, const tfm_vse_output_t *out)
     const int32_t lag = vse_mulr(vse_asr(d, 5u) * two_tau, est->inv_v_q16, 27u);  /* d/32 2 tau < 2^28; inv_v <= 2^16 */
     const int32_t kc = s->kappa_f_q16 - lag;                                 /* kappa_f -1 .. 4 */
     g->kap0_q16[w] += vse_sel(free_roll, vse_asr(kc - g->kap0_q16[w], 3u), 0);
-    const int32_t dk = g->kap0_q16[w] - kc;                                  /* braking > 0, |.| < 2^18 */
+    const int32_t dk = g->kap0_q16[w] - kc;                                  /* braking > 0, |.| < 2^19 */
     const int32_t dk_other = g->dk_q16[w ^ 1u];
     g->dk_q16[w] = dk;
     const int32_t dkc = vse_clamp(dk, 0, CUE_DK_MAX_Q16);
@@ -719,10 +729,13 @@ uint32_t tfm_vse_mu_gentle(tfm_vse_t *est, const tfm_vse_output_t *out)
      * load (first order in the load about the static one): the sums then
      * compare with f = sum |Fx| / sum Fz */
     const int32_t dfz = vse_asr(vse_clamp(s->fz_q12 - m->fz_ref_q12[a], -CUE_DFZ_MAX_Q12, CUE_DFZ_MAX_Q12), 12u); /* N */
-    const int32_t c_lo = (vse_grid(m->cue_c0_q14[a][0], TFM_VSE_CUE_GRID, dkc, 8u) * 4) +
-                         vse_asr(vse_grid(m->cue_c1_q14[a][0], TFM_VSE_CUE_GRID, dkc, 8u) * dfz, 8u); /* < 2^16 2^13 */
-    const int32_t c_hi = (vse_grid(m->cue_c0_q14[a][1], TFM_VSE_CUE_GRID, dkc, 8u) * 4) +
-                         vse_asr(vse_grid(m->cue_c1_q14[a][1], TFM_VSE_CUE_GRID, dkc, 8u) * dfz, 8u);
+    /* c0 4 < 2^18, c1 dfz / 2^8 < 2^16 2^13 / 2^8; each held below 2^19 */
+    const int32_t c_lo = vse_clamp((vse_grid(m->cue_c0_q14[a][0], TFM_VSE_CUE_GRID, dkc, 8u) * 4) +
+                                   vse_asr(vse_grid(m->cue_c1_q14[a][0], TFM_VSE_CUE_GRID, dkc, 8u) * dfz, 8u),
+                                   0, CUE_C_MAX_Q16);
+    const int32_t c_hi = vse_clamp((vse_grid(m->cue_c0_q14[a][1], TFM_VSE_CUE_GRID, dkc, 8u) * 4) +
+                                   vse_asr(vse_grid(m->cue_c1_q14[a][1], TFM_VSE_CUE_GRID, dkc, 8u) * dfz, 8u),
+                                   0, CUE_C_MAX_Q16);
     /* the ranges as one unsigned comparison each (x - lo <= hi - lo); steps
      * < 2^16, f < 2^19, slips < 2^19 */
     const uint32_t in_win = in_range(g->since - CUE_FROM_STEPS, CUE_TO_STEPS - CUE_FROM_STEPS) &
@@ -744,14 +757,15 @@ uint32_t tfm_vse_mu_gentle(tfm_vse_t *est, const tfm_vse_output_t *out)
     /* mu_c = mu_H - (mu_H - mu_L) r, r = (S_H - S_f) / (S_H - S_L) within -1 .. 2 (Q10) */
     const int32_t den = vse_max(vse_asr(g->sum_hi - g->sum_lo, CUE_SUM_SHIFT), 1);   /* < 2^19 */
     const int32_t num = vse_clamp(vse_asr(g->sum_hi - g->sum_f, CUE_SUM_SHIFT), -den, 2 * den);
-    const uint32_t q = (((uint32_t)num + (uint32_t)den) << 10) / (uint32_t)den;  /* (r + 1) Q10, 0 .. 3 * 1024 */
+    const uint32_t den_u = (uint32_t)den;
+    const uint32_t q = ((((uint32_t)num + den_u) << 10) + (den_u >> 1)) / den_u; /* (r + 1) Q10, 0 .. 3 * 1024, rounded */
     const int32_t mu_l = m->cue_mu_q16[0];
     const int32_t mu_h = m->cue_mu_q16[1];
     const int32_t mu_c = vse_clamp(mu_h - vse_asr((mu_h - mu_l) * ((int32_t)q - 1024), 10u), MU_MIN_Q16, MU_MAX_Q16); /* < 2^18 2^11 */
     const int32_t conf = s->mu_conf_q16;
     const uint32_t act = take & vse_ger((int32_t)g->n, (int32_t)CUE_N_MIN) & vse_gtr(den, 1) & vse_ler(conf, CUE_CONF_Q16);
     const int32_t mu = s->mu_hat_q16;
-    s->mu_hat_q16 = vse_sel(act, mu + ((mu_c - mu) / 4), mu);
-    s->mu_conf_q16 = vse_sel(act, conf + ((CUE_CONF_Q16 - conf) / 8), conf);
+    s->mu_hat_q16 = vse_sel(act, mu + vse_asr(mu_c - mu, 2u), mu);
+    s->mu_conf_q16 = vse_sel(act, conf + vse_asr(CUE_CONF_Q16 - conf, 3u), conf);
     return vse_usel(act, (uint32_t)TFM_VSE_W_MU_UPDATED, 0u);
 }

@@ -310,6 +310,18 @@ TFM_APP_NOINLINE static void map_torque_inputs(tfm_app_t *app)
     vi->valid &= ~(TFM_VSE_IN_AX & ~torques_ok);
 }
 
+/* The speed change ax dt, m/s Q16.16, of ax (m/s^2 Q16.16, clamped to
+ * +-100) over d_us (clamped to +-TFM_APP_VX_FILTER_GAP_US), in 0.1 ms steps
+ * (truncated), rounded to nearest (ties away from zero, as tfm_div_q): one
+ * 32-bit division, |ax dt| <= 6553600 x 300 < 2^31. */
+static int32_t speed_change_q16(int32_t ax_q16, int32_t d_us)
+{
+    const int32_t ax = tfm_clamp_s32(ax_q16, -100 * 65536, 100 * 65536);
+    const int32_t gap = (int32_t)TFM_APP_VX_FILTER_GAP_US;
+    const int32_t num = ax * (tfm_clamp_s32(d_us, -gap, gap) / 100); /* Q16.16 x 0.1 ms */
+    return (num >= 0) ? ((num + 5000) / 10000) : -((5000 - num) / 10000);
+}
+
 /* The vehicle speed's change from the time of VehicleSpeed to the time of
  * each axle's wheel speeds (the estimator's axle_dvx_q16, m/s, Q16.16):
  * the slips compare each wheel speed with the vehicle speed of the same
@@ -325,16 +337,6 @@ TFM_APP_NOINLINE static void map_torque_inputs(tfm_app_t *app)
  * ax the LongAccel of TFM_Accel (m/s^2, Q16.16, clamped to +-100) when ax_ok,
  * else 0.  32-bit arithmetic (|ax dt| <= 6553600 x 200 < 2^31), rounded half
  * away from zero. */
-/* The speed change ax dt, m/s Q16.16, of ax (m/s^2 Q16.16) over d_us
- * (|d_us| <= 50 ms), in 0.1 ms steps, rounded to nearest (ties away from
- * zero, as tfm_div_q: one 32-bit division). */
-static int32_t speed_change_q16(int32_t ax_q16, int32_t d_us)
-{
-    const int32_t ax = tfm_clamp_s32(ax_q16, -100 * 65536, 100 * 65536);
-    const int32_t num = ax * (tfm_clamp_s32(d_us, -50000, 50000) / 100); /* Q16.16 x 0.1 ms, |.| < 2^31 */
-    return (num >= 0) ? ((num + 5000) / 10000) : -((5000 - num) / 10000);
-}
-
 static void axle_speed_offsets(const tfm_app_t *app, int32_t ax_q16, uint32_t ax_ok, int32_t dvx_q16[2])
 {
     static const uint32_t speed_slot[2] = {TFM_CAN_WHEEL_SPEED_FRONT_RX_SLOT, TFM_CAN_WHEEL_SPEED_REAR_RX_SLOT};
@@ -367,20 +369,24 @@ static int32_t vehicle_speed_filter(tfm_app_t *app, int32_t vb_q16, int32_t ax_q
 {
     const uint32_t t_v = app->rx.slots[TFM_CAN_VEHICLE_MOTION_RX_SLOT].last_good_us;
     const uint32_t d_us = t_v - app->vx_filt_us; /* modulo 2^32 */
-    if ((use == 0u) || (app->vx_filt_on == 0u) || (d_us > TFM_APP_VX_FILTER_GAP_US)) {
-        app->vx_filt_q16 = vb_q16;
-        app->vx_filt_us = t_v;
-        app->vx_filt_on = (uint8_t)use;
-    } else if (d_us != 0u) {
-        const int32_t pred = tfm_sat_add_s32(app->vx_filt_q16, speed_change_q16(ax_q16, (int32_t)d_us));
-        const int32_t corr = tfm_mul_q(tfm_sat_sub_s32(vb_q16, pred), (int32_t)(65536u >> TFM_APP_VX_FILTER_SHIFT), 16u);
-        app->vx_filt_q16 = tfm_clamp_s32(tfm_sat_add_s32(pred, corr), vb_q16 - TFM_APP_VX_FILTER_BAND_Q16,
-                                         vb_q16 + TFM_APP_VX_FILTER_BAND_Q16);
-        app->vx_filt_us = t_v;
-    } else {
-        /* the same frame: the filtered value holds */
-    }
-    return (use != 0u) ? app->vx_filt_q16 : vb_q16;
+    /* both paths computed, one taken by masks: the same instructions on every input */
+    const uint32_t restart = mask_if((uint32_t)(use == 0u) | (uint32_t)(app->vx_filt_on == 0u) |
+                                     (uint32_t)(d_us > TFM_APP_VX_FILTER_GAP_US));
+    const uint32_t fresh = mask_if(d_us != 0u);
+    const int32_t d_s = (int32_t)(d_us & ~restart);                 /* <= TFM_APP_VX_FILTER_GAP_US when used */
+    const int32_t pred = tfm_sat_add_s32(app->vx_filt_q16, speed_change_q16(ax_q16, d_s));
+    const int32_t corr = tfm_mul_q(tfm_sat_sub_s32(vb_q16, pred), (int32_t)(65536u >> TFM_APP_VX_FILTER_SHIFT), 16u);
+    const int32_t upd = tfm_clamp_s32(tfm_sat_add_s32(pred, corr), vb_q16 - TFM_APP_VX_FILTER_BAND_Q16,
+                                      vb_q16 + TFM_APP_VX_FILTER_BAND_Q16);
+    /* restart: the frame's value; a new frame: the update; the same frame: hold */
+    const uint32_t take_upd = fresh & ~restart;
+    const uint32_t v = ((uint32_t)vb_q16 & restart) | ((uint32_t)upd & take_upd) |
+                       ((uint32_t)app->vx_filt_q16 & ~(restart | take_upd));
+    app->vx_filt_q16 = (int32_t)v;
+    app->vx_filt_us = (t_v & (restart | take_upd)) | (app->vx_filt_us & ~(restart | take_upd));
+    app->vx_filt_on = (uint8_t)(((uint32_t)app->vx_filt_on & ~restart) | (use & restart & 1u));
+    const uint32_t in_use = mask_if(use != 0u);
+    return (int32_t)(((uint32_t)app->vx_filt_q16 & in_use) | ((uint32_t)vb_q16 & ~in_use));
 }
 
 /* Decode the supervised inputs into the estimator's input struct: the raw

@@ -72,10 +72,10 @@
  * changed), then tfm_app_calibrate hands it to the estimator's atomic switch
  * at the next step boundary (tfm_est_calibrate). The response comes when the
  * switch is accepted (about blob size / TFM_XCP_CRC_SLICE cycles); meanwhile
- * commands answer ERR_CMD_BUSY. The slice after an accepted switch goes to
- * the vehicle-state estimators' part of it (tfm_app_background: their
+ * commands answer ERR_CMD_BUSY. The two slices after an accepted switch go
+ * to the vehicle-state estimators' part of it (tfm_app_background: their
  * friction model from the new tables, one cycle after the force estimator's
- * switch). A page the validator or the estimator refuses
+ * switch, then the gentle-braking cue's grids, tfm_vse_background). A page the validator or the estimator refuses
  * answers ERR_VERIFY and the ECU stays on the reference page.
  *
  * Signed calibration (cfg.policy set): the calibration segment is the blob

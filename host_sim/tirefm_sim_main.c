@@ -120,7 +120,7 @@ typedef struct {
     int mode;                    /**< hs_mode_t */
     double brake_gain_error[2];  /**< the sensors' brake-gain error per axle (hs_sensors.h) */
     unsigned exact;              /**< HS_EXACT_* of --exact */
-    int tone_teeth;              /**< --tone-teeth (0: the sensors' default) */
+    int tone_teeth;              /**< --tone-teeth (default: the sensors' default, hs_sensor_config_default) */
 } options_t;
 
 /* The words of --exact and their HS_EXACT_* bits (summary.json sensors.exact). */
@@ -261,7 +261,7 @@ static hs_sim_options_t run_options(const options_t *o, hs_truth_t *truth, hs_ec
     opt.mode = o->mode;
     opt.sensors.brake_gain_error[0] = o->brake_gain_error[0];
     opt.sensors.brake_gain_error[1] = o->brake_gain_error[1];
-    opt.sensors.tone_teeth = o->tone_teeth > 0 ? o->tone_teeth : opt.sensors.tone_teeth;
+    opt.sensors.tone_teeth = o->tone_teeth;
     opt.exact = o->exact;
     return opt;
 }
@@ -347,6 +347,7 @@ int main(int argc, char **argv)
         hs_sensor_config_default(&sd);
         o.brake_gain_error[0] = sd.brake_gain_error[0];
         o.brake_gain_error[1] = sd.brake_gain_error[1];
+        o.tone_teeth = sd.tone_teeth;
     }
     int first = argc;
     for (int i = 1; i < argc; i++) {
@@ -510,7 +511,7 @@ int main(int argc, char **argv)
                   "\"sensors\": {\"brake_gain_error\": [%.3f, %.3f], \"tone_teeth\": %d, \"exact\": [",
             tfm_app_opt_model_name((uint32_t)o.model), tfm_app_opt_combine_name((uint32_t)o.combine), o.tire, truth_kind, o.tire,
             o.pressure_kpa, o.tables != NULL ? o.tables : "built-in", tables_id, o.brake_gain_error[0],
-            o.brake_gain_error[1], o.tone_teeth > 0 ? o.tone_teeth : 48);
+            o.brake_gain_error[1], o.tone_teeth);
     for (size_t j = 0, n = 0; j < N_EXACT_WORDS; j++) {
         if ((o.exact & EXACT_WORDS[j].bit) != 0u) {
             fprintf(json, "%s\"%s\"", n++ ? ", " : "", EXACT_WORDS[j].word);

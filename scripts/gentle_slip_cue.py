@@ -86,11 +86,16 @@ def fit(dry, wet, w):
     """(1/K, a/K) of k1(x) = x/K + (a/K) x^3 through both plateaus referred to mu 1 (similarity)."""
     kd, fd, mud = truth_plateau(dry, w)
     kw, fw, muw = truth_plateau(wet, w)
+    if mud <= 0.0 or muw <= 0.0:
+        raise TraceError("wheel %s: a road friction of 0 in a trace's braking" % w)
     x1, y1, x2, y2 = fd / mud, kd / mud, fw / muw, kw / muw
     det = x1 * x2 ** 3 - x2 * x1 ** 3
     if abs(det) < 1e-12:
         raise TraceError("wheel %s: the two runs have the same utilisation (the same road?)" % w)
-    return (y1 * x2 ** 3 - y2 * x1 ** 3) / det, (x1 * y2 - x2 * y1) / det
+    c = ((y1 * x2 ** 3 - y2 * x1 ** 3) / det, (x1 * y2 - x2 * y1) / det)
+    if c[0] <= 0.0:
+        raise TraceError("wheel %s: the fitted slip stiffness is not positive (1/K = %g)" % (w, c[0]))
+    return c
 
 
 def mu_of(c, f, k):

@@ -213,9 +213,11 @@ int main(void)
     daq_config(TFM_XCP_ODTS, 7u);
     SEND(0xEB, 0x01, 0, 1);
     uint32_t worst_cycles = 0u;
-    /* ... up to and including the slice of the vehicle-state estimators' part
-     * of the switch (tfm_app_background) */
-    while (((g_h.xcp.switching != 0u) || (g_h.app.vse_pending != NULL)) && (worst_cycles < 1000u)) {
+    /* ... up to and including the slices of the vehicle-state estimators'
+     * part of the switch (tfm_app_background: the friction model, then the
+     * gentle-braking cue's grids) */
+    while (((g_h.xcp.switching != 0u) || (g_h.app.vse_pending != NULL) ||
+            ((g_h.app.vse_ok != 0u) && (g_h.app.vse.mu.cue_ready == 0u))) && (worst_cycles < 1000u)) {
         const uint32_t i = g_h.cycle % 10u;
         tfm_can_frame_t cmd;
         (void)memset(&cmd, 0, sizeof cmd);

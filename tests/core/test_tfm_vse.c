@@ -471,10 +471,17 @@ static double slip_for(double f, double fz, double mu)
  * slip the curve table of road mu needs for f = 3.5 / g at its load, the
  * pressures those forces' (brake gain exact).  Returns the highest and
  * lowest mu_hat and the highest confidence of the four wheels after 1.5 s. */
-static void gentle_braking(double mu_road, int free_steps, int cue_pending, double *mu_max, double *mu_min,
-                           double *conf_max)
+static void gentle_braking(double mu_road, double mu_init, int free_steps, int cue_pending, double *mu_max,
+                           double *mu_min, double *conf_max)
 {
     init_default();
+    if (mu_init != 1.0) {
+        tfm_vse_config_t c;
+        tfm_vse_default_config(&c);
+        c.mu_init_q16 = (int32_t)lrint(mu_init * 65536.0);
+        assert_int_equal(tfm_vse_init(&g_est, &g_blob, &c, NULL), TFM_VSE_OK);
+        assert_int_equal(tfm_vse_background(&g_est), 1u);
+    }
     if (cue_pending) {
         /* a calibration switch whose background slice has not run yet */
         tfm_vse_config_t c;
@@ -525,26 +532,27 @@ static void gentle_braking(double mu_road, int free_steps, int cue_pending, doub
 /* Gentle braking tells a wet road (mu 0.6) from a dry one (mu 1.0) by the
  * slip the wheels need (the slip-slope cue, item 4 (e) of tfm_vse.h): after
  * 500 ms of free rolling every wheel's mu_hat falls below 0.8 on the wet
- * road and stays >= 0.8 on the dry one, with a confidence below 0.5 (a weak
- * cue); without the free rolling that learns the slip offsets and the
+ * road and rises to >= 0.8 on the dry one from an initial 0.5, with a
+ * confidence below 0.5 (a weak cue); without the free rolling that learns the slip offsets and the
  * coast-down the cue stays off (mu_hat holds its initial 1.0), and so it
  * does while its grids wait for tfm_vse_background after a switch. */
 static void gentle_braking_tells_wet_from_dry(void **state)
 {
     (void)state;
     double hi = 0.0, lo = 0.0, conf = 0.0;
-    gentle_braking(0.6, 500, 0, &hi, &lo, &conf);
+    gentle_braking(0.6, 1.0, 500, 0, &hi, &lo, &conf);
     print_message("wet: mu_hat %.3f .. %.3f, confidence <= %.3f\n", lo, hi, conf);
     assert_true(hi < 0.8);
     assert_true(lo > 0.45);
     assert_true(conf > 0.0 && conf < 0.5);
-    gentle_braking(1.0, 500, 0, &hi, &lo, &conf);
-    print_message("dry: mu_hat %.3f .. %.3f, confidence <= %.3f\n", lo, hi, conf);
+    /* dry, from a low initial mu_hat: the cue raises it (it must act) */
+    gentle_braking(1.0, 0.5, 500, 0, &hi, &lo, &conf);
+    print_message("dry from mu_init 0.5: mu_hat %.3f .. %.3f, confidence <= %.3f\n", lo, hi, conf);
     assert_true(lo >= 0.8);
-    assert_true(conf < 0.5);
-    gentle_braking(0.6, 100, 0, &hi, &lo, &conf);
+    assert_true(conf > 0.0 && conf < 0.5);
+    gentle_braking(0.6, 1.0, 100, 0, &hi, &lo, &conf);
     assert_true(lo == 1.0 && hi == 1.0);
-    gentle_braking(0.6, 500, 1, &hi, &lo, &conf);
+    gentle_braking(0.6, 1.0, 500, 1, &hi, &lo, &conf);
     assert_true(lo == 1.0 && hi == 1.0);
 }
 

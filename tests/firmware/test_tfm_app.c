@@ -30,7 +30,6 @@
 #include "tfm_default_calibration.h"
 #include "../target/vec_firmware_stim.h"
 #include "dbc_reader.h"
-#include <math.h>
 #include <stdlib.h>
 
 typedef struct {
