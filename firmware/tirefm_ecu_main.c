@@ -640,22 +640,33 @@ static void reload_start(const options_t *o, reload_t *rl, tfm_recal_t *recal)
     }
 }
 
+/* 1 if st differs from the file version rl last took (or none was taken) */
+static int file_changed(const reload_t *rl, const struct stat *st)
+{
+    return !rl->have_last || st->st_mtim.tv_sec != rl->last.st_mtim.tv_sec ||
+           st->st_mtim.tv_nsec != rl->last.st_mtim.tv_nsec || st->st_size != rl->last.st_size ||
+           st->st_ino != rl->last.st_ino;
+}
+
 /* after each cycle: the trigger (SIGHUP, or the file changed: every 100
- * cycles), then one step of the check or the hand-over */
+ * cycles), then one step of the check or the hand-over.  A trigger that
+ * came while a check was running is taken after it only if the file has
+ * changed since that check read it: the poll and a SIGHUP for one change
+ * (a `cp` then `kill -HUP`) are one request, checked and counted once. */
 static void reload_poll(const options_t *o, reload_t *rl, tfm_recal_t *recal, tfm_app_t *app, uint64_t cycle)
 {
     if (o->reload_file != NULL) {
-        int go = (g_reload != 0) || (rl->deferred && rl->pending < 0 && recal->busy == 0u);
+        int go = (g_reload != 0);
         g_reload = 0;
-        if (go) {
+        if (rl->deferred && rl->pending < 0 && recal->busy == 0u) {
+            struct stat st;
             rl->deferred = 0;
+            go |= (stat(o->reload_file, &st) != 0) || file_changed(rl, &st);
         }
         if ((cycle % 100u) == 0u) {
             struct stat st;
             if (stat(o->reload_file, &st) == 0) {
-                const int changed = !rl->have_last || st.st_mtim.tv_sec != rl->last.st_mtim.tv_sec ||
-                                    st.st_mtim.tv_nsec != rl->last.st_mtim.tv_nsec || st.st_size != rl->last.st_size ||
-                                    st.st_ino != rl->last.st_ino;
+                const int changed = file_changed(rl, &st);
                 go |= (changed && rl->have_last);
                 rl->last = st;
                 rl->have_last = 1;
