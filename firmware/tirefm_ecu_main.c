@@ -23,7 +23,8 @@
  *
  * Security (docs/SECURITY.md): the calibration (--tables or the built-in
  * one) must be signed by the key of the key slot (or --cal-pubkey) unless
- * --cal-dev; SIGHUP or a change of --reload-file (checked every 100 cycles)
+ * --cal-dev; SIGHUP or a change of --reload-file (checked every 100 cycles,
+ * taken once it held for a check)
  * loads a new calibration into a standby buffer, firmware/tfm_recal.h checks
  * it one step per cycle after the cycle and hands it to the estimator's
  * atomic switch; --secoc on authenticates the inputs (can/tfm_can_secoc.h)
@@ -169,8 +170,9 @@ static void usage(FILE *fp)
 "                   (1..4294967295, default the key slot's; raised by every accepted one)\n"
 "                     tirefm_ecu --if vcan0 --cal-min-version 7\n"
 "  --reload-file F  recalibrate the running ECU from F on SIGHUP and whenever F changes\n"
-"                   (checked every 100 cycles): checked in the background, switched at a\n"
-"                   step boundary; a refused file leaves the running calibration\n"
+"                   (checked every 100 cycles, taken once it held for one check): checked\n"
+"                   in the background, switched at a step boundary; a refused file\n"
+"                   leaves the running calibration\n"
 "                     tirefm_ecu --if vcan0 --reload-file /var/lib/tirefm/cal.blob\n"
 "  --unloaded-radius M, --mu-max X, --slip-max X  physical bounds of the tables\n"
 "                   (defaults 0.6 m, 2, 0.5; 0.1..2 m, 0.5..4, 0.1..1)\n"
@@ -609,8 +611,10 @@ typedef struct {
     uint8_t *buf[2];       /* the running calibration's buffer and the standby one (NULL: not loaded) */
     int running;           /* index of the running one in buf, -1: the boot calibration */
     int pending;           /* index being checked, -1: none */
-    struct stat last;      /* --reload-file when last looked at */
+    struct stat last;      /* --reload-file's version last taken (read for a check, or at start) */
     int have_last;
+    struct stat seen;      /* ... and at the last poll (a change is taken once it held for a poll) */
+    int have_seen;
     int deferred;          /* a trigger while a reload was being checked: reload when it is done */
 } reload_t;
 
@@ -640,16 +644,22 @@ static void reload_start(const options_t *o, reload_t *rl, tfm_recal_t *recal)
     }
 }
 
+/* 1 if two looks at the file are the same version (mtime, size, inode) */
+static int same_file(const struct stat *a, const struct stat *b)
+{
+    return a->st_mtim.tv_sec == b->st_mtim.tv_sec && a->st_mtim.tv_nsec == b->st_mtim.tv_nsec &&
+           a->st_size == b->st_size && a->st_ino == b->st_ino;
+}
+
 /* 1 if st differs from the file version rl last took (or none was taken) */
 static int file_changed(const reload_t *rl, const struct stat *st)
 {
-    return !rl->have_last || st->st_mtim.tv_sec != rl->last.st_mtim.tv_sec ||
-           st->st_mtim.tv_nsec != rl->last.st_mtim.tv_nsec || st->st_size != rl->last.st_size ||
-           st->st_ino != rl->last.st_ino;
+    return !rl->have_last || !same_file(&rl->last, st);
 }
 
-/* after each cycle: the trigger (SIGHUP, or the file changed: every 100
- * cycles), then one step of the check or the hand-over.  A trigger that
+/* after each cycle: the trigger (SIGHUP, or the file changed and then held
+ * for a poll: every 100 cycles), then one step of the check or the
+ * hand-over.  A trigger that
  * came while a check was running is taken after it only if the file has
  * changed since that check read it: the poll and a SIGHUP for one change
  * (a `cp` then `kill -HUP`) are one request, checked and counted once. */
@@ -666,10 +676,19 @@ static void reload_poll(const options_t *o, reload_t *rl, tfm_recal_t *recal, tf
         if ((cycle % 100u) == 0u) {
             struct stat st;
             if (stat(o->reload_file, &st) == 0) {
-                const int changed = file_changed(rl, &st);
-                go |= (changed && rl->have_last);
-                rl->last = st;
-                rl->have_last = 1;
+                /* a change is taken once it held for a whole poll period: a
+                 * file still being written (a cp in progress) is not read */
+                const int stable = rl->have_seen && same_file(&rl->seen, &st);
+                rl->seen = st;
+                rl->have_seen = 1;
+                if (!rl->have_last) {
+                    rl->last = st; /* the version at start */
+                    rl->have_last = 1;
+                } else if (stable && file_changed(rl, &st)) {
+                    go = 1;
+                } else {
+                    /* unchanged, or changing */
+                }
             }
         }
         if (go) {
