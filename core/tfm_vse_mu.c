@@ -563,8 +563,8 @@ static uint32_t nearest_mu_node(const tfm_vse_mu_model_t *m, int32_t target_q16)
  * each read at the slip:
  *   c(fz)          = v_L + (v_L+1 - v_L) f        (f the load fraction),
  *   d(c Fz) / dFz  = c(fz) + fz (v_L+1 - v_L) / (Fz_L+1 - Fz_L)
- * (exact for the bilinear table inside the interval).  Two 1-D reads and
- * a slip prelookup per grid value, three tfm_div_q per axle. */
+ * (exact for the bilinear table inside the interval).  Two 1-D reads per
+ * grid value, a slip prelookup per grid point, three tfm_div_q per axle. */
 VSE_MU_OUT_OF_LINE static void grid_cue(tfm_vse_mu_model_t *m, uint32_t a, const uint32_t jm[2], int32_t fz_mean_n)
 {
     const int32_t fz = m->fz_ref_q12[a];
@@ -587,10 +587,10 @@ VSE_MU_OUT_OF_LINE static void grid_cue(tfm_vse_mu_model_t *m, uint32_t a, const
     const int32_t ka = tfm_div_q(1024, fz_mean_n, 16u);
     const int32_t kb = tfm_mul_q(tfm_div_q(fz_raw, span, 16u), ka, 16u);
     const uint32_t plane = m->n_mu * m->n_slip;                              /* one load node's values */
-    for (uint32_t k = 0u; k < 2u; k++) {
-        const int16_t *row = &m->curve[0][((pl.index * m->n_mu) + jm[k]) * m->n_slip];
-        for (uint32_t i = 0u; i < TFM_VSE_CUE_GRID; i++) {
-            const tfm_prelookup_t ps = tfm_prelookup(&m->slip, tfm_convert_q((int32_t)i * 256, 16u, slip_frac));
+    for (uint32_t i = 0u; i < TFM_VSE_CUE_GRID; i++) {
+        const tfm_prelookup_t ps = tfm_prelookup(&m->slip, tfm_convert_q((int32_t)i * 256, 16u, slip_frac));
+        for (uint32_t k = 0u; k < 2u; k++) {
+            const int16_t *row = &m->curve[0][((pl.index * m->n_mu) + jm[k]) * m->n_slip];
             const int32_t v0 = tfm_interp1_s16(row, &ps);                    /* the curve's Q format */
             const int32_t dv = tfm_interp1_s16(&row[plane], &ps) - v0;
             const int32_t c = v0 + tfm_mul_q(dv, fl, 16u);

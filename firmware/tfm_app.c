@@ -221,6 +221,12 @@ static uint32_t mask_if(uint32_t cond)
     return 0u - (uint32_t)(cond != 0u);
 }
 
+/* a where mask m is set, else b (m: mask_if) */
+static uint32_t sel_mask(uint32_t m, uint32_t a, uint32_t b)
+{
+    return (a & m) | (b & ~m);
+}
+
 static int32_t abs_diff_q16(int32_t a, int32_t b)
 {
     return (a > b) ? (a - b) : (b - a);
@@ -333,10 +339,8 @@ static int32_t speed_change_q16(int32_t ax_q16, int32_t d_us)
  * at 10 m/s, 15 % of the force in the linear range.  For axle a:
  * ax (t_a - t_v), t_a the commit time of its wheel-speed frame, t_v that of
  * TFM_VehicleMotion (the cycles they were received in), the difference
- * clamped to +-TFM_APP_VX_ALIGN_MAX_US and taken in 0.1 ms steps (truncated),
- * ax the LongAccel of TFM_Accel (m/s^2, Q16.16, clamped to +-100) when ax_ok,
- * else 0.  32-bit arithmetic (|ax dt| <= 6553600 x 200 < 2^31), rounded half
- * away from zero. */
+ * clamped to +-TFM_APP_VX_ALIGN_MAX_US,
+ * ax the LongAccel of TFM_Accel when ax_ok, else 0 (speed_change_q16). */
 static void axle_speed_offsets(const tfm_app_t *app, int32_t ax_q16, uint32_t ax_ok, int32_t dvx_q16[2])
 {
     static const uint32_t speed_slot[2] = {TFM_CAN_WHEEL_SPEED_FRONT_RX_SLOT, TFM_CAN_WHEEL_SPEED_REAR_RX_SLOT};
@@ -379,14 +383,12 @@ static int32_t vehicle_speed_filter(tfm_app_t *app, int32_t vb_q16, int32_t ax_q
     const int32_t upd = tfm_clamp_s32(tfm_sat_add_s32(pred, corr), vb_q16 - TFM_APP_VX_FILTER_BAND_Q16,
                                       vb_q16 + TFM_APP_VX_FILTER_BAND_Q16);
     /* restart: the frame's value; a new frame: the update; the same frame: hold */
-    const uint32_t take_upd = fresh & ~restart;
-    const uint32_t v = ((uint32_t)vb_q16 & restart) | ((uint32_t)upd & take_upd) |
-                       ((uint32_t)app->vx_filt_q16 & ~(restart | take_upd));
+    const uint32_t take = restart | fresh;
+    const uint32_t v = sel_mask(restart, (uint32_t)vb_q16, sel_mask(fresh, (uint32_t)upd, (uint32_t)app->vx_filt_q16));
     app->vx_filt_q16 = (int32_t)v;
-    app->vx_filt_us = (t_v & (restart | take_upd)) | (app->vx_filt_us & ~(restart | take_upd));
-    app->vx_filt_on = (uint8_t)(((uint32_t)app->vx_filt_on & ~restart) | (use & restart & 1u));
-    const uint32_t in_use = mask_if(use != 0u);
-    return (int32_t)(((uint32_t)app->vx_filt_q16 & in_use) | ((uint32_t)vb_q16 & ~in_use));
+    app->vx_filt_us = sel_mask(take, t_v, app->vx_filt_us);
+    app->vx_filt_on = (uint8_t)sel_mask(restart, use & 1u, app->vx_filt_on);
+    return (int32_t)sel_mask(mask_if(use), v, (uint32_t)vb_q16);
 }
 
 /* Decode the supervised inputs into the estimator's input struct: the raw
